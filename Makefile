@@ -1,0 +1,38 @@
+# One-command set-up: `make test` and `make reproduce` create .venv on first use.
+PYTHON ?= python3
+VENV   := .venv
+BIN    := $(VENV)/bin
+PROFILE_CONFIG ?= config/config.yaml
+CORES  ?= all
+
+.PHONY: venv test lint reproduce smoke report clean
+
+$(BIN)/swarmmap: pyproject.toml
+	$(PYTHON) -m venv $(VENV)
+	$(BIN)/pip install --quiet --upgrade pip
+	$(BIN)/pip install --quiet -e '.[all]'
+	touch $@
+
+venv: $(BIN)/swarmmap
+
+test: venv
+	$(BIN)/pytest -q
+	$(BIN)/snakemake --lint --configfile config/smoke.yaml
+	$(BIN)/ruff check src tests benchmarks
+	$(BIN)/snakefmt --check Snakefile workflow/rules
+
+lint: venv
+	$(BIN)/ruff check src tests benchmarks
+	$(BIN)/ruff format --check src tests benchmarks
+	$(BIN)/mypy
+	$(BIN)/snakefmt --check Snakefile workflow/rules
+
+reproduce: venv
+	$(BIN)/snakemake --cores $(CORES) --configfile $(PROFILE_CONFIG)
+	$(BIN)/snakemake --cores 1 --configfile $(PROFILE_CONFIG) report
+
+smoke: venv
+	$(BIN)/snakemake --cores $(CORES) --configfile config/smoke.yaml
+
+clean:
+	rm -rf results/quick results/smoke results/paper

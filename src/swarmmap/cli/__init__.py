@@ -1,0 +1,46 @@
+"""The ``swarmmap`` command: one subcommand per module of this package.
+
+Each subcommand module has ``add_parser(subparsers)`` and ``main(args) -> int``. A user's mistake
+(a :class:`~swarmmap.errors.SwarmmapError`, or a flag argparse refuses) prints one line on
+stderr and exits 2 before any file is written.
+"""
+
+from __future__ import annotations
+
+import sys
+from collections.abc import Sequence
+from importlib import import_module
+
+from swarmmap import __version__
+from swarmmap.cli.common import Parser
+from swarmmap.errors import SwarmmapError
+
+__all__ = ["main"]
+
+COMMANDS = ("run",)
+
+
+def build_parser() -> Parser:
+    parser = Parser(
+        prog="swarmmap",
+        description="Reproduce Billard, Ijspeert & Martinoli's adaptive multi-robot exploration.",
+    )
+    parser.add_argument("--version", action="version", version=f"swarmmap {__version__}")
+    sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
+    for name in COMMANDS:
+        import_module(f"swarmmap.cli.{name}").add_parser(sub)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point; returns the exit status (0 ok, 2 bad input)."""
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return int(args.handler(args))
+    except SwarmmapError as exc:
+        print(f"swarmmap {args.command}: error: {exc}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print(f"swarmmap {args.command}: interrupted", file=sys.stderr)
+        return 130

@@ -1,0 +1,85 @@
+"""Flags shared by the subcommands, and an argparse that fails in one line."""
+
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+from typing import Any, NoReturn
+
+from swarmmap.config import load_config
+from swarmmap.experiment import COMMS
+from swarmmap.geometry import ARENA_NAMES
+
+__all__ = ["Parser", "add_world_flags", "config_from_args", "positive_float", "positive_int"]
+
+
+class Parser(argparse.ArgumentParser):
+    """An ArgumentParser whose errors are one line (no usage block) and exit status 2."""
+
+    def error(self, message: str) -> NoReturn:
+        print(f"{self.prog}: error: {message}", file=sys.stderr)
+        sys.exit(2)
+
+
+def positive_int(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not an integer") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"{text!r} is not allowed; expected an integer >= 1")
+    return value
+
+
+def nonnegative_int(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not an integer") from None
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"{text!r} is not allowed; expected an integer >= 0")
+    return value
+
+
+def positive_float(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
+    if not (math.isfinite(value) and value > 0):
+        raise argparse.ArgumentTypeError(f"{text!r} is not allowed; expected a finite number > 0")
+    return value
+
+
+def add_world_flags(p: argparse.ArgumentParser) -> None:
+    """The flags every command shares: --comm, --arena, --robots, --objects, --period, ..."""
+    p.add_argument("--comm", choices=COMMS, required=True, help="local (section 4) or global (5)")
+    p.add_argument("--arena", choices=ARENA_NAMES, required=True, help="small, big or square")
+    p.add_argument("--robots", type=positive_int, required=True, metavar="N", help="N_r workers")
+    p.add_argument(
+        "--objects",
+        type=nonnegative_int,
+        metavar="K",
+        help="N_s objects (default: the arena's, 4 / 10 / 4)",
+    )
+    p.add_argument("--period", type=positive_float, metavar="P", help="period of relocation P [s]")
+    p.add_argument(
+        "--config",
+        metavar="FILE",
+        help="a config YAML (default: every value from the schema's defaults)",
+    )
+    p.add_argument(
+        "--set",
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
+        dest="overrides",
+        help="override a config key, e.g. --set model.p_s_scale=1.2 (repeatable)",
+    )
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+
+
+def config_from_args(args: Any) -> dict[str, Any]:
+    """The validated config: file (or defaults), then ``--set`` overrides."""
+    return load_config(args.config, args.overrides)

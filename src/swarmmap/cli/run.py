@@ -1,0 +1,149 @@
+"""``swarmmap run``: simulate runs with the event or sensor backend (run contract of DESIGN.md)."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from typing import Any
+
+from tqdm import tqdm
+
+from swarmmap.cli.common import (
+    add_world_flags,
+    config_from_args,
+    nonnegative_int,
+    positive_float,
+    positive_int,
+)
+from swarmmap.errors import ConfigError
+from swarmmap.experiment import (
+    BACKENDS,
+    RunSpec,
+    dumps,
+    run_batch,
+    scenario_for,
+    summarise,
+    write_json,
+)
+
+__all__ = ["add_parser", "main"]
+
+
+def add_parser(sub: Any) -> None:
+    p = sub.add_parser("run", help="simulate runs (event or sensor backend)", description=__doc__)
+    p.add_argument("--backend", choices=BACKENDS, required=True)
+    add_world_flags(p)
+    p.add_argument("--static", action="store_true", help="no relocation (the default)")
+    p.add_argument(
+        "--duration",
+        type=positive_float,
+        metavar="S",
+        help="simulated seconds (static default: until learned, under run.static_cap_s)",
+    )
+    p.add_argument(
+        "--runs",
+        type=positive_int,
+        default=1,
+        metavar="R",
+        help="replicas seeded by SeedSequence(seed).spawn(R)",
+    )
+    p.add_argument(
+        "--replica",
+        type=nonnegative_int,
+        metavar="I",
+        help="run replica I alone (as the I-th of any --runs R > I)",
+    )
+    p.add_argument("--seed", type=nonnegative_int, default=0, metavar="S", help="root seed")
+    p.add_argument(
+        "--jobs",
+        type=positive_int,
+        default=1,
+        metavar="J",
+        help="worker processes (results do not depend on it)",
+    )
+    p.add_argument(
+        "--ideal",
+        action="store_true",
+        help="the model's assumptions (event backend): P_s sightings, no false forgetting",
+    )
+    p.add_argument("--out", metavar="FILE", help="write the JSON result here (atomically)")
+    p.set_defaults(handler=main)
+
+
+def _specs(args: argparse.Namespace) -> list[RunSpec]:
+    if args.static and args.period is not None:
+        raise ConfigError("--static", True, "either --static or --period, not both")
+    if args.replica is not None and args.runs != 1:
+        raise ConfigError("--replica", args.replica, "either --replica or --runs, not both")
+    base = RunSpec(
+        backend=args.backend,
+        comm=args.comm,
+        arena=args.arena,
+        n_robots=args.robots,
+        n_objects=args.objects,
+        period_s=args.period,
+        duration_s=args.duration,
+        seed=args.seed,
+        replica=args.replica or 0,
+        ideal=args.ideal,
+        overrides=tuple(args.overrides),
+    )
+    if args.replica is not None:
+        return [base]
+    return [RunSpec(**{**base.__dict__, "replica": i}) for i in range(args.runs)]
+
+
+def _progress(it: Any, n: int) -> Any:
+    # tqdm's disable=None turns the bar off when stderr is not a terminal.
+    return tqdm(it, total=n, unit="run", file=sys.stderr, disable=None if n > 1 else True)
+
+
+def main(args: argparse.Namespace) -> int:
+    config = config_from_args(args)
+    specs = _specs(args)
+    scenario_for(specs[0], config)  # every value checked before any work
+    results = run_batch(specs, config, jobs=args.jobs, progress=_progress)
+    out = (
+        results[0]
+        if len(results) == 1 and args.replica is not None
+        else summarise(specs[0], results)
+        if len(results) > 1
+        else results[0]
+    )
+    if args.out:
+        write_json(args.out, out)
+    if args.json:
+        sys.stdout.write(dumps(out))
+    else:
+        _print_human(out)
+    return 0
+
+
+def _fmt(x: float | None, unit: str = "") -> str:
+    return "not reached" if x is None else f"{x:.1f}{unit}"
+
+
+def _print_human(out: dict[str, Any]) -> None:
+    spec = out["spec"]
+    head = f"{spec['backend']} {spec['comm']} {spec['arena']} arena, {spec['n_robots']} robots" + (
+        f", P = {spec['period_s']} s" if spec["period_s"] else ", static"
+    )
+    print(head)
+    if "runs" in out:
+        print(f"  runs: {out['n_runs']} ({out['n_learned']} learned)")
+        print(
+            f"  learning time: mean {_fmt(out['mean_time_s'], ' s')}, "
+            f"std {_fmt(out['std_time_s'], ' s')}"
+        )
+    else:
+        print(
+            f"  learning time: {_fmt(out['learning_time_s'], ' s')}"
+            + (" (cap reached)" if out["capped"] else "")
+        )
+    print(
+        f"  mean correct {out['mean_correct']:.3f}, mean incorrect {out['mean_incorrect']:.3f}, "
+        f"events {out['n_events']}"
+    )
+    if "events" in out:
+        print("  " + json.dumps(out["events"]))

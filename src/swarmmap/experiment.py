@@ -1,0 +1,261 @@
+"""The run contract between backends and pipeline (DESIGN.md, Contracts).
+
+A run is named by a :class:`RunSpec`. :func:`run` builds its :class:`~swarmmap.scenario.Scenario`
+from a validated config, seeds it, calls the backend and returns the JSON-ready result;
+:func:`write_json` writes it atomically. Same spec, same config, same bytes, on any machine and
+with any number of worker processes: seeds come from the spec alone, results hold no clock.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import math
+import os
+import tempfile
+from collections.abc import Callable, Iterable, Mapping, Sequence
+from concurrent.futures import ProcessPoolExecutor
+from dataclasses import asdict, dataclass, field, replace
+from pathlib import Path
+from typing import Any, Literal
+
+import numpy as np
+
+from swarmmap import __version__
+from swarmmap.errors import ConfigError, SwarmmapError
+from swarmmap.geometry import arena_from_config, check_objects, constants_from_config, primitives
+from swarmmap.scenario import Scenario, Streams
+from swarmmap.trace import Outcome
+
+__all__ = [
+    "BACKENDS",
+    "COMMS",
+    "RunSpec",
+    "derive_seed",
+    "run",
+    "run_batch",
+    "scenario_for",
+    "seed_sequence",
+    "summarise",
+    "write_json",
+]
+
+BACKENDS = ("event", "sensor")
+COMMS = ("local", "global")
+RUN_FORMAT = "swarmmap-run/1"
+BATCH_FORMAT = "swarmmap-batch/1"
+
+
+@dataclass(frozen=True)
+class RunSpec:
+    """The full name of one run (DESIGN.md): change any field and it is another run.
+
+    ``n_objects=None`` takes the arena's default; ``period_s=None`` is a static environment;
+    ``duration_s=None`` stops a static run once the database has learned (under the cap).
+    ``replica`` i of seed s is seeded by ``SeedSequence(s).spawn(R)[i]`` for any R > i.
+    """
+
+    backend: Literal["event", "sensor"]
+    comm: Literal["local", "global"]
+    arena: str
+    n_robots: int
+    n_objects: int | None = None
+    period_s: float | None = None
+    duration_s: float | None = None
+    seed: int = 0
+    replica: int = 0
+    ideal: bool = False
+    overrides: tuple[str, ...] = field(default_factory=tuple)
+
+    def __post_init__(self) -> None:
+        if self.backend not in BACKENDS:
+            raise ConfigError("--backend", self.backend, "one of " + ", ".join(BACKENDS))
+        if self.comm not in COMMS:
+            raise ConfigError("--comm", self.comm, "one of " + ", ".join(COMMS))
+        if not isinstance(self.n_robots, int) or not 1 <= self.n_robots <= 1000:
+            raise ConfigError("--robots", self.n_robots, "an integer from 1 to 1000")
+        if self.n_objects is not None and (
+            not isinstance(self.n_objects, int) or self.n_objects < 0
+        ):
+            raise ConfigError("--objects", self.n_objects, "an integer >= 0")
+        for flag, value in (("--period", self.period_s), ("--duration", self.duration_s)):
+            if value is not None and not (math.isfinite(value) and value > 0):
+                raise ConfigError(flag, value, "a finite number of seconds > 0")
+        if not 0 <= self.seed < 2**64:
+            raise ConfigError("--seed", self.seed, "an integer from 0 to 2**64 - 1")
+        if self.replica < 0:
+            raise ConfigError("--replica", self.replica, "an integer >= 0")
+        if self.ideal and self.backend != "event":
+            raise ConfigError(
+                "--ideal", True, "only with --backend event (the model's assumptions)"
+            )
+        if self.period_s is not None and self.duration_s is None:
+            raise ConfigError(
+                "--duration", None, "a duration in seconds for a dynamic run (--period given)"
+            )
+
+    def as_dict(self) -> dict[str, Any]:
+        d = asdict(self)
+        d["overrides"] = list(self.overrides)
+        return d
+
+
+def seed_sequence(spec: RunSpec) -> np.random.SeedSequence:
+    """The run's root SeedSequence: ``SeedSequence(seed).spawn(R)[replica]``, for any R."""
+    return np.random.SeedSequence(spec.seed, spawn_key=(spec.replica,))
+
+
+def derive_seed(root_seed: int, key: str) -> int:
+    """A 64-bit seed for a named part of a sweep (e.g. a figure point), from the root seed.
+
+    Uses SHA-256 of ``key``, never Python's ``hash`` (salted per process), so every machine
+    derives the same seed.
+    """
+    digest = hashlib.sha256(key.encode()).digest()
+    words = tuple(int.from_bytes(digest[i : i + 4], "little") for i in range(0, 16, 4))
+    ss = np.random.SeedSequence(root_seed, spawn_key=words)
+    return int(ss.generate_state(1, np.uint64)[0])
+
+
+def scenario_for(spec: RunSpec, config: Mapping[str, Any]) -> Scenario:
+    """Build a run's scenario from its spec and a validated config (overrides already applied)."""
+    arena = arena_from_config(spec.arena, config)
+    n_objects = arena.n_objects if spec.n_objects is None else spec.n_objects
+    check_objects(arena, n_objects)
+    constants = constants_from_config(config)
+    run_cfg = config["run"]
+    return Scenario(
+        comm=spec.comm,
+        arena=arena,
+        constants=constants,
+        primitives=primitives(arena, constants),
+        n_robots=spec.n_robots,
+        n_objects=n_objects,
+        period_s=spec.period_s,
+        duration_s=spec.duration_s,
+        cap_s=run_cfg["static_cap_s"] if spec.duration_s is None else spec.duration_s,
+        sample_dt_s=run_cfg["sample_dt_s"],
+        ideal=spec.ideal,
+        options=config.get(spec.backend, {}),
+    )
+
+
+def _backend(name: str) -> Callable[[Scenario, Streams], Outcome]:
+    if name == "event":
+        from swarmmap import events
+
+        return events.simulate
+    try:
+        from swarmmap import sensor
+    except ImportError as exc:
+        raise SwarmmapError(
+            f"backend sensor needs pymunk ({exc.name} is not installed): "
+            "pip install 'swarmmap[sensor]'"
+        ) from None
+    return sensor.simulate
+
+
+def run(spec: RunSpec, config: Mapping[str, Any]) -> dict[str, Any]:
+    """Simulate one run and return its result (the JSON contract of DESIGN.md)."""
+    scenario = scenario_for(spec, config)
+    ss = seed_sequence(spec)
+    outcome = _backend(spec.backend)(scenario, Streams.from_seed_sequence(ss))
+    trace = outcome.trace
+    mean_c, mean_i = trace.means(outcome.duration_s)
+    times, s_correct, s_incorrect = trace.samples(scenario.sample_dt_s, outcome.duration_s)
+    del times  # implied by dt_s and the count of samples
+    return {
+        "format": RUN_FORMAT,
+        "version": __version__,
+        "spec": spec.as_dict(),
+        "config": _relevant_config(spec, config),
+        "seed": {"entropy": spec.seed, "spawn_key": [spec.replica]},
+        "step_s": scenario.primitives.step_s,
+        "n_objects": scenario.n_objects,
+        "learned": trace.learned,
+        "learning_time_s": trace.learning_time_s,
+        "capped": outcome.capped,
+        "duration_s": outcome.duration_s,
+        "mean_correct": mean_c,
+        "mean_incorrect": mean_i,
+        "series": {"time_s": trace.time_s, "correct": trace.correct, "incorrect": trace.incorrect},
+        "samples": {"dt_s": scenario.sample_dt_s, "correct": s_correct, "incorrect": s_incorrect},
+        "events": dict(sorted(outcome.events.items())),
+        "n_events": int(sum(outcome.events.values())),
+        "rates": dict(sorted(outcome.rates.items())),
+        "extra": outcome.extra,
+    }
+
+
+def _relevant_config(spec: RunSpec, config: Mapping[str, Any]) -> dict[str, Any]:
+    """The parts of the resolved config that can change this run's output."""
+    return {
+        "model": config["model"],
+        "arena": config["arenas"][spec.arena],
+        "run": config["run"],
+        spec.backend: config.get(spec.backend, {}),
+    }
+
+
+def _run_one(args: tuple[RunSpec, Mapping[str, Any]]) -> dict[str, Any]:
+    return run(*args)
+
+
+def run_batch(
+    specs: Sequence[RunSpec],
+    config: Mapping[str, Any],
+    jobs: int = 1,
+    progress: Callable[[Iterable[Any], int], Iterable[Any]] | None = None,
+) -> list[dict[str, Any]]:
+    """Run several specs, in order, on ``jobs`` worker processes; results in ``specs`` order.
+
+    Seeds come from each spec alone, so the results do not depend on ``jobs``.
+    """
+    tasks = [(s, config) for s in specs]
+    wrap = progress or (lambda it, n: it)
+    if jobs <= 1 or len(specs) <= 1:
+        return [_run_one(t) for t in wrap(tasks, len(tasks))]
+    with ProcessPoolExecutor(max_workers=jobs) as pool:
+        return list(wrap(pool.map(_run_one, tasks), len(tasks)))
+
+
+def summarise(spec: RunSpec, results: Sequence[dict[str, Any]]) -> dict[str, Any]:
+    """The summary of R replicas: mean/std of learning time over the runs that learned."""
+    times = [r["learning_time_s"] for r in results if r["learning_time_s"] is not None]
+    n = len(times)
+    return {
+        "format": BATCH_FORMAT,
+        "version": __version__,
+        "spec": replace(spec, replica=0).as_dict() | {"replica": None},
+        "n_runs": len(results),
+        "n_learned": n,
+        "mean_time_s": float(np.mean(times)) if n else None,
+        "std_time_s": float(np.std(times, ddof=1)) if n > 1 else None,
+        "median_time_s": float(np.median(times)) if n else None,
+        "mean_correct": float(np.mean([r["mean_correct"] for r in results])),
+        "mean_incorrect": float(np.mean([r["mean_incorrect"] for r in results])),
+        "n_events": int(sum(r["n_events"] for r in results)),
+        "runs": list(results),
+    }
+
+
+def dumps(result: Mapping[str, Any]) -> str:
+    """Canonical JSON: sorted keys, fixed separators, a final newline (same result, same bytes)."""
+    return json.dumps(result, sort_keys=True, indent=1, allow_nan=False) + "\n"
+
+
+def write_json(path: str | Path, result: Mapping[str, Any]) -> None:
+    """Write ``result`` to ``path`` atomically: a temp file in the same folder, then rename."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    text = dumps(result)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    try:
+        with os.fdopen(fd, "w") as fh:
+            fh.write(text)
+            fh.flush()
+            os.fsync(fh.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise

@@ -1,0 +1,143 @@
+"""The associative memory of every robot and of the database (section 2.3).
+
+A memory holds the paper's two matrices, weights w and time parameters tau, one entry per zone
+(flattened: see :mod:`swarmmap.geometry`). The three learning rules, the database's merge and the
+threshold H live here once; the event and sensor backends both call these methods unchanged.
+
+Entries are kept in Python lists, not numpy arrays: the simulators touch one entry per event,
+and a list write costs ~0.05 us against ~0.3 us for a numpy element (shared/notes). The
+whole-matrix operations (merge, threshold) are O(n_zones) loops over at most a few hundred zones.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Sequence
+from typing import Final
+
+import numpy as np
+
+__all__ = ["SEEN", "STALE", "Memory", "threshold"]
+
+SEEN: Final = 99.0
+"""Weight set by rule 1, learning by seeing."""
+STALE: Final = 1.0
+"""Weight set by rule 2, forgetting: an entry once known never returns to zero."""
+
+
+def threshold(weights: Iterable[float]) -> float | None:
+    """H = ((M - m)/2 + M_A)/2 over the weights w > 0 (section 2.3); None when no w > 0.
+
+    M, m and M_A are the maximum, minimum and arithmetic mean of the positive weights.
+    """
+    positive = [w for w in weights if w > 0.0]
+    if not positive:
+        return None
+    hi, lo = max(positive), min(positive)
+    return ((hi - lo) / 2.0 + sum(positive) / len(positive)) / 2.0
+
+
+class Memory:
+    """Weights w and time parameters tau over ``n_zones`` zones, all zero at the start.
+
+    Times are in the caller's unit (the event backend uses steps, the sensor backend seconds);
+    only their order matters to the rules.
+    """
+
+    __slots__ = ("tau", "w")
+
+    def __init__(self, n_zones: int) -> None:
+        self.w: list[float] = [0.0] * n_zones
+        self.tau: list[float] = [0.0] * n_zones
+
+    @property
+    def n_zones(self) -> int:
+        return len(self.w)
+
+    def see(self, zone: int, t: float) -> None:
+        """Rule 1, learning by seeing: the robot detects an object in ``zone`` at time ``t``."""
+        self.w[zone] = SEEN
+        self.tau[zone] = t
+
+    def forget(self, zone: int, t: float) -> bool:
+        """Rule 2, forgetting: the robot crosses ``zone`` and detects no object.
+
+        Applies only where w > 0; returns whether the entry changed state (w, or tau, moved).
+        """
+        if self.w[zone] > 0.0:
+            self.w[zone] = STALE
+            self.tau[zone] = t
+            return True
+        return False
+
+    def hear(self, zone: int, w_told: float, tau_told: float) -> bool:
+        """Rule 3, learning by hearing: (zone, w', tau') told by another robot.
+
+        If tau' > tau then w = (w + w')/2 and tau = tau'. Returns whether the entry changed.
+        """
+        if tau_told > self.tau[zone]:
+            self.w[zone] = (self.w[zone] + w_told) / 2.0
+            self.tau[zone] = tau_told
+            return True
+        return False
+
+    def merge(self, other: Memory) -> bool:
+        """The database's update on meeting a worker: rule 3 applied entry by entry (section 2.3).
+
+        Returns whether any entry changed.
+        """
+        changed = False
+        w, tau = self.w, self.tau
+        for z, (w_o, tau_o) in enumerate(zip(other.w, other.tau, strict=True)):
+            if tau_o > tau[z]:
+                w[z] = (w[z] + w_o) / 2.0
+                tau[z] = tau_o
+                changed = True
+        return changed
+
+    def copy_from(self, other: Memory) -> None:
+        """The worker leaves a database meeting with a copy of the database's matrices."""
+        self.w[:] = other.w
+        self.tau[:] = other.tau
+
+    def known_entries(self) -> list[int]:
+        """Zones with w > 0, the entries a robot may tell on meeting another (section 2.3)."""
+        return [z for z, w in enumerate(self.w) if w > 0.0]
+
+    def random_entry(self, rng: np.random.Generator) -> tuple[int, float, float] | None:
+        """One (zone, w, tau) chosen uniformly among the entries with w > 0; None if none."""
+        known = self.known_entries()
+        if not known:
+            return None
+        z = known[int(rng.integers(len(known)))]
+        return z, self.w[z], self.tau[z]
+
+    def threshold(self) -> float | None:
+        """H over this memory's weights; see :func:`threshold`."""
+        return threshold(self.w)
+
+    def known(self) -> set[int]:
+        """Zones whose weight exceeds H and STALE: the locations this memory takes for correct.
+
+        Section 2.3 says a weight of 1 "can never be greater than the threshold" and is "always
+        discarded"; the formula for H breaks that when every positive weight is <= 1 (then
+        H = w/2 < w). The text wins: a weight <= STALE is never known (docs/decisions.md).
+        """
+        h = self.threshold()
+        if h is None:
+            return set()
+        bar = max(h, STALE)
+        return {z for z, w in enumerate(self.w) if w > bar}
+
+    def score(self, object_zones: Sequence[int]) -> tuple[int, int]:
+        """(correct, incorrect): objects whose current zone is known, known zones with no object."""
+        known = self.known()
+        occupied = set(object_zones)
+        correct = len(known & occupied)
+        return correct, len(known) - correct
+
+    def as_matrices(self, rings: int, sectors: int) -> tuple[np.ndarray, np.ndarray]:
+        """w and tau as the paper's rings x sectors matrices."""
+        return (
+            np.asarray(self.w).reshape(rings, sectors),
+            np.asarray(self.tau).reshape(rings, sectors),
+        )

@@ -1,0 +1,60 @@
+"""Object placement and relocation with per-object phase (sections 2.1, 4.2)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from swarmmap.environment import Objects
+from swarmmap.errors import ConfigError
+
+
+def test_placement_distinct_and_usable(arena):
+    rng = np.random.default_rng(0)
+    objs = Objects(arena, arena.n_objects, None, rng)
+    assert len(set(objs.zones)) == arena.n_objects
+    assert all(arena.zones.usable[z] for z in objs.zones)
+    assert list(objs.relocation_times(1e6)) == []
+
+
+def test_relocation_keeps_distinct_zones_and_period(arena):
+    rng = np.random.default_rng(1)
+    period = 40.0
+    objs = Objects(arena, arena.n_objects, period, rng)
+    times: dict[int, list[float]] = {}
+    last = 0.0
+    for t, i in objs.relocation_times(20 * period):
+        assert t >= last
+        last = t
+        old, new = objs.relocate(i)
+        assert new != old
+        assert len(set(objs.zones)) == arena.n_objects
+        assert arena.zones.usable[new]
+        times.setdefault(i, []).append(t)
+    assert sorted(times) == list(range(arena.n_objects))
+    for i, ts in times.items():
+        np.testing.assert_allclose(np.diff(ts), period)
+        assert ts[0] == pytest.approx(objs.phase_s[i])
+    # phases differ from object to object
+    assert len(set(objs.phase_s)) == arena.n_objects
+
+
+def test_new_zone_uniform_among_free(config):
+    from swarmmap.geometry import arena_from_config
+
+    arena = arena_from_config("square", config)
+    rng = np.random.default_rng(2)
+    objs = Objects(arena, 4, 10.0, rng)
+    counts = np.zeros(16)
+    for _ in range(4000):
+        _, new = objs.relocate(0)
+        counts[new] += 1
+    # 16 zones, 3 always occupied by others (which do not move here): new zones spread evenly
+    seen = counts[counts > 0]
+    assert seen.size >= 13
+    assert seen.min() > 4000 / 13 * 0.7
+
+
+def test_too_many_objects(arena):
+    with pytest.raises(ConfigError, match="--objects"):
+        Objects(arena, arena.zones.n_usable + 1, None, np.random.default_rng(0))

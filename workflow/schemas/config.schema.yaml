@@ -1,0 +1,1 @@
+../../src/swarmmap/data/config.schema.yaml
