@@ -146,6 +146,10 @@ properties:
           object_area_m2: {type: number, exclusiveMinimum: 0, maximum: 100, default: 0.030625, description: "S_s = 0.35*0.35/4 as printed in section 3.2 [m^2]."}
           database_radius_m: {type: number, exclusiveMinimum: 0, maximum: 10, default: 0.1, description: "Radius of S_d; used only under local communication (the paper's square set-up is global, the database an off-arena station)."}
 
+  # <<event section: issue 3 inserts the `event:` property here>>
+  # <<sensor section: issue 4 inserts the `sensor:` property here>>
+  # <<pipeline sections: issue 5/6 insert `figures:`, `comparison:`, `calibration:`... here>>
+
   run:
     type: object
     additionalProperties: false
