@@ -33,7 +33,7 @@ __all__ = [
 SCHEMA_PATH = Path(str(resources.files("swarmmap") / "data" / "config.schema.yaml"))
 
 
-def _extend_with_defaults(validator_class: type) -> type:
+def _extend_with_defaults(validator_class: Any) -> Any:
     """A validator that fills each property's ``default`` before validating it (jsonschema FAQ)."""
     validate_properties = validator_class.VALIDATORS["properties"]
 
