@@ -90,9 +90,9 @@ def _field_of(error: Any) -> tuple[str, Any]:
     path = ".".join(str(p) for p in error.absolute_path)
     if error.validator == "additionalProperties" and isinstance(error.instance, dict):
         allowed = set(error.schema.get("properties", {}))
-        extra = sorted(k for k in error.instance if k not in allowed)
-        key = extra[0] if extra else "?"
-        return (f"{path}.{key}" if path else key), key
+        extra = sorted((k for k in error.instance if k not in allowed), key=str)
+        key = str(extra[0]) if extra else "?"
+        return (f"{path}.{key}" if path else key), extra[0] if extra else None
     return (path or "<config>"), error.instance
 
 
