@@ -1,0 +1,87 @@
+"""Reading results back: truncated, hand-edited or mismatched files are refused (issue 7)."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from swarmmap import experiment
+from swarmmap.experiment import RunSpec, run_batch, summarise, write_json
+from swarmmap.results import CorruptResultError, read_result
+from swarmmap.trace import DatabaseTrace, Outcome
+
+
+def _fake_simulate(scenario, streams):
+    tr = DatabaseTrace(scenario.n_objects)
+    t = 1.0 + float(streams.motion.exponential(50.0))
+    tr.record(t, scenario.n_objects, 1)
+    return Outcome(trace=tr, duration_s=2 * t, capped=False, events={"sighting": 3, "db": 1})
+
+
+@pytest.fixture
+def results(monkeypatch, config, tmp_path):
+    monkeypatch.setattr(experiment, "_backend", lambda name: _fake_simulate)
+    specs = [RunSpec("event", "local", "small", 3, seed=5, replica=i) for i in range(3)]
+    runs = run_batch(specs, config)
+    single, batch = tmp_path / "run.json", tmp_path / "batch.json"
+    write_json(single, runs[0])
+    write_json(batch, summarise(specs[0], runs))
+    return single, batch
+
+
+def test_sound_results_read_back(results):
+    single, batch = results
+    assert read_result(single, {"n_robots": 3, "replica": 0})["spec"]["seed"] == 5
+    assert read_result(batch, {"n_robots": 3, "replica": None})["n_runs"] == 3
+
+
+def test_truncated_file(results):
+    single, _ = results
+    text = single.read_text()
+    single.write_text(text[: len(text) // 2])
+    with pytest.raises(CorruptResultError, match="not JSON") as info:
+        read_result(single)
+    assert str(single) in str(info.value)
+    assert "\n" not in str(info.value)
+
+
+@pytest.mark.parametrize(
+    ("edit", "needle"),
+    [
+        (lambda r: r.pop("series"), "schema"),
+        (lambda r: r.__setitem__("mean_correct", "many"), "schema"),
+        (lambda r: r["series"]["correct"].append(1), "series lengths"),
+        (lambda r: r.__setitem__("n_events", 99), "n_events"),
+        (lambda r: r.__setitem__("learning_time_s", 1e9), "after the end"),
+        (lambda r: r["series"]["correct"].__setitem__(-1, 50), "more correct"),
+        (lambda r: r.__setitem__("format", "swarmmap-run/0"), "schema"),
+    ],
+)
+def test_hand_edited_run(results, edit, needle):
+    single, _ = results
+    data = json.loads(single.read_text())
+    edit(data)
+    single.write_text(json.dumps(data))
+    with pytest.raises(CorruptResultError, match=needle):
+        read_result(single)
+
+
+def test_hand_edited_batch_summary(results):
+    _, batch = results
+    data = json.loads(batch.read_text())
+    data["mean_time_s"] *= 0.5
+    batch.write_text(json.dumps(data))
+    with pytest.raises(CorruptResultError, match="mean_time_s"):
+        read_result(batch)
+
+
+def test_result_for_another_spec(results):
+    single, _ = results
+    with pytest.raises(CorruptResultError, match=r"spec\.n_robots"):
+        read_result(single, {"n_robots": 4})
+
+
+def test_missing_file(tmp_path):
+    with pytest.raises(CorruptResultError, match="unreadable"):
+        read_result(tmp_path / "none.json")
