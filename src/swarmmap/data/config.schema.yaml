@@ -149,6 +149,323 @@ properties:
   # <<event section: issue 3 inserts the `event:` property here>>
   # <<sensor section: issue 4 inserts the `sensor:` property here>>
   # <<pipeline sections: issue 5/6 insert `figures:`, `comparison:`, `calibration:`... here>>
+  figures:
+    type: object
+    additionalProperties: false
+    default: {}
+    description: >
+      The pipeline's sweeps, one entry per paper figure (sections 4 and 5). The defaults are the
+      paper's protocol; config/config.yaml (quick) and config/smoke.yaml shrink them. Each
+      figure's backends are its own list intersected with the top-level `backends`.
+    properties:
+      sensor_duration_s:
+        type: ["number", "null"]
+        exclusiveMinimum: 0
+        maximum: 100000000
+        default: null
+        description: >
+          Cap on the length of every sensor-backend run [s]; null: the same length as the other
+          backends. The paper profile sets it (5000 P of sensor-level simulation per point would
+          take days here); the figure captions state the cap.
+      fig4:
+        type: object
+        additionalProperties: false
+        default: {}
+        description: "Figure 4 (section 4.1): mean learning time T vs robots, small and big round arenas, local communication, static objects."
+        properties:
+          backends: &figure_backends
+            type: array
+            items: {type: string, enum: [analytic, event, sensor]}
+            uniqueItems: true
+            default: [analytic, event, sensor]
+            description: Backends drawn in this figure (intersected with the top-level backends).
+          analytic_variants: &analytic_variants
+            type: array
+            items: {type: string, enum: [as_printed, consistent]}
+            uniqueItems: true
+            default: [as_printed, consistent]
+            description: "Variants of the analytic model drawn: the equations as printed, and/or made self-consistent (docs/model.md)."
+          ideal: &figure_ideal
+            type: boolean
+            default: true
+            description: Also run the event backend under --ideal (the model's assumptions), to separate the equations' error from the learning algorithm's noise.
+          small_robots:
+            type: array
+            items: {type: integer, minimum: 1, maximum: 1000}
+            minItems: 1
+            uniqueItems: true
+            default: [1, 2, 3, 4, 5, 6, 7, 8, 9, 10]
+            description: "N_r in the small arena (left panel); the paper: 1..10."
+          big_robots:
+            type: array
+            items: {type: integer, minimum: 1, maximum: 1000}
+            minItems: 1
+            uniqueItems: true
+            default: [1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15]
+            description: "N_r in the big arena (right panel); the paper: 1..15."
+          runs:
+            type: integer
+            minimum: 1
+            maximum: 10000
+            default: 10
+            description: Simulated runs (replicas) per point; the paper ran 10.
+          duration_s:
+            type: ["number", "null"]
+            exclusiveMinimum: 0
+            maximum: 100000000
+            default: 1000
+            description: >
+              Length of each static run [s]; a run that has not learned by then counts as
+              censored (table column n_censored). null: run until the database has learned
+              every location (under run.static_cap_s). The paper ran 1000 s.
+      fig5:
+        type: object
+        additionalProperties: false
+        default: {}
+        description: "Figure 5 (section 4.2): top, mean correct/incorrect locations over a run vs the update rate P/5; bottom, the database's known locations along one run. Round arenas, local communication."
+        properties:
+          backends: *figure_backends
+          analytic_variants: *analytic_variants
+          small_robots:
+            type: array
+            items: {type: integer, minimum: 1, maximum: 1000}
+            minItems: 1
+            uniqueItems: true
+            default: [1, 3, 5]
+            description: "N_r curves in the small arena (top left); the paper: 1, 3, 5."
+          small_periods_s:
+            type: array
+            items: {type: number, exclusiveMinimum: 0, maximum: 1000000}
+            minItems: 1
+            uniqueItems: true
+            default: [8, 16, 24, 32, 40, 48, 56, 64, 72, 80, 88, 96, 104, 112, 120]
+            description: "Periods P [s] in the small arena; the paper: 8..120 step 8."
+          big_robots:
+            type: array
+            items: {type: integer, minimum: 1, maximum: 1000}
+            minItems: 1
+            uniqueItems: true
+            default: [5, 10, 15]
+            description: "N_r curves in the big arena (top right); the paper: 5, 10, 15."
+          big_periods_s:
+            type: array
+            items: {type: number, exclusiveMinimum: 0, maximum: 1000000}
+            minItems: 1
+            uniqueItems: true
+            default: [28, 56, 84, 112, 140, 168, 196, 224, 252, 280, 308, 336, 364, 392, 420]
+            description: "Periods P [s] in the big arena; the paper: 28..420 step 28."
+          runs:
+            type: integer
+            minimum: 1
+            maximum: 10000
+            default: 3
+            description: Simulated runs per point of the top panels; the paper ran 3.
+          duration_periods:
+            type: number
+            exclusiveMinimum: 0
+            maximum: 1000000
+            default: 5000
+            description: Length of each top-panel run, in periods P (the paper ran 5000 P).
+          series_small_robots:
+            type: integer
+            minimum: 1
+            maximum: 1000
+            default: 5
+            description: N_r of the run drawn along time in the small arena (bottom left); the paper 5.
+          series_small_period_s:
+            type: number
+            exclusiveMinimum: 0
+            maximum: 1000000
+            default: 40
+            description: "P [s] of the run drawn along time in the small arena; the paper 40."
+          series_big_robots:
+            type: integer
+            minimum: 1
+            maximum: 1000
+            default: 10
+            description: N_r of the run drawn along time in the big arena (bottom right); the paper 10.
+          series_big_period_s:
+            type: number
+            exclusiveMinimum: 0
+            maximum: 1000000
+            default: 140
+            description: "P [s] of the run drawn along time in the big arena; the paper 140."
+          series_duration_periods:
+            type: number
+            exclusiveMinimum: 0
+            maximum: 1000000
+            default: 10
+            description: Length of the bottom panels' runs, in periods P (the paper does not say).
+          series_runs:
+            type: integer
+            minimum: 1
+            maximum: 10000
+            default: 1
+            description: Runs per bottom-panel point; replica 0 is drawn, as the paper draws one run.
+      fig6:
+        type: object
+        additionalProperties: false
+        default: {}
+        description: "Figure 6 (section 5.1): mean learning time T vs robots, square arena, global communication, static objects."
+        properties:
+          backends: *figure_backends
+          analytic_variants: *analytic_variants
+          ideal: *figure_ideal
+          robots:
+            type: array
+            items: {type: integer, minimum: 1, maximum: 1000}
+            minItems: 1
+            uniqueItems: true
+            default: [1, 2, 3, 4]
+            description: "N_r; the paper: 1..4."
+          runs:
+            type: integer
+            minimum: 1
+            maximum: 10000
+            default: 10
+            description: Simulated runs per point; the paper ran 10.
+          duration_s:
+            type: ["number", "null"]
+            exclusiveMinimum: 0
+            maximum: 100000000
+            default: null
+            description: Length of each static run [s] (null, the default, runs until learned under run.static_cap_s; the paper gives no length).
+          p_s_fit:
+            type: ["number", "null"]
+            exclusiveMinimum: 0
+            maximum: 100
+            default: 1.2
+            description: >
+              Also draw the as-printed analytic curve with model.p_s_scale set to this (the
+              paper's +20 % fit of P_s, section 5.1); null leaves it out.
+      fig7:
+        type: object
+        additionalProperties: false
+        default: {}
+        description: "Figure 7 (section 5.2): mean correct/incorrect locations over a run vs P, for each N_r; square arena, global communication."
+        properties:
+          backends: *figure_backends
+          analytic_variants: *analytic_variants
+          robots:
+            type: array
+            items: {type: integer, minimum: 1, maximum: 1000}
+            minItems: 1
+            uniqueItems: true
+            default: [1, 2, 3, 4]
+            description: "N_r curves; the paper: 1..4."
+          periods_s:
+            type: array
+            items: {type: number, exclusiveMinimum: 0, maximum: 1000000}
+            minItems: 1
+            uniqueItems: true
+            default: [50, 100, 200]
+            description: "Periods P [s]; the paper: 50, 100, 200."
+          changes:
+            type: number
+            exclusiveMinimum: 0
+            maximum: 1000000
+            default: 10
+            description: Length of each run, in periods P (the paper's runs lasted 10 changes).
+          runs:
+            type: integer
+            minimum: 1
+            maximum: 10000
+            default: 10
+            description: Simulated runs per point (the paper made one physical run per point; more runs give error bars).
+      fig8:
+        type: object
+        additionalProperties: false
+        default: {}
+        description: "Figure 8 (section 5.2): correct locations along a run, one panel per N_r, P = 100 s, square arena, global communication."
+        properties:
+          backends: *figure_backends
+          analytic_variants: *analytic_variants
+          robots:
+            type: array
+            items: {type: integer, minimum: 1, maximum: 1000}
+            minItems: 1
+            uniqueItems: true
+            default: [1, 2, 3, 4]
+            description: "N_r, one panel each; the paper: 1..4."
+          period_s:
+            type: number
+            exclusiveMinimum: 0
+            maximum: 1000000
+            default: 100
+            description: "P [s]; the paper: 100."
+          changes:
+            type: number
+            exclusiveMinimum: 0
+            maximum: 1000000
+            default: 10
+            description: Length of each run, in periods P.
+          runs:
+            type: integer
+            minimum: 1
+            maximum: 10000
+            default: 10
+            description: Simulated runs per panel; replica 0 is drawn, every replica enters the fluctuation claim.
+
+  pipeline:
+    type: object
+    additionalProperties: false
+    default: {}
+    description: How the pipeline cuts the sweeps into jobs.
+    properties:
+      split_replicas:
+        type: array
+        items: {type: string, enum: [event, sensor]}
+        uniqueItems: true
+        default: [sensor]
+        description: >
+          Backends whose replicas run one per job (long runs: parallel and resumable one by one);
+          the other backends run every replica of a point in one job (short runs).
+      max_samples:
+        type: integer
+        minimum: 10
+        maximum: 10000000
+        default: 2000
+        description: >
+          Runs that only enter a mean over the run (figures 5 top and 7) record at most this many
+          regular samples: their sample interval is raised to duration / max_samples when that
+          exceeds run.sample_dt_s (the means are exact whatever the interval).
+
+  comparison:
+    type: object
+    additionalProperties: false
+    default: {}
+    description: Thresholds of the backend comparison and of the paper-claims scorecard (docs/pipeline.md defines each test).
+    properties:
+      alpha:
+        type: number
+        exclusiveMinimum: 0
+        exclusiveMaximum: 1
+        default: 0.05
+        description: Significance level at which comparison.md flags two backends' values as different.
+      monotone_rho:
+        type: number
+        minimum: 0
+        maximum: 1
+        default: 0.8
+        description: "A quantity 'falls' (or 'rises') with x when Spearman's rho(x, quantity) <= -monotone_rho (>= +monotone_rho) and its last value is below (above) its first."
+      saturation_ratio:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1
+        default: 0.5
+        description: "The learning time 'saturates' when its mean drop per added robot over the upper half of the robot range is at most this fraction of the drop per robot over the lower half."
+      about_as_many:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1
+        default: 0.5
+        description: "Below the minimal learning time the database holds 'about as many' wrong as right locations when mean_incorrect / mean_correct lies in [about_as_many, 1 / about_as_many]."
+      burn_in_periods:
+        type: number
+        minimum: 0
+        maximum: 1000
+        default: 1
+        description: Fluctuations along a run are measured after this many periods (the first learning is not a fluctuation).
 
   run:
     type: object
