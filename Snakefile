@@ -1,3 +1,4 @@
+# swarmmap: every paper figure (4-8) from every enabled backend, compared (docs/pipeline.md).
 from snakemake.utils import min_version
 
 min_version("9.0")
@@ -6,9 +7,19 @@ min_version("9.0")
 configfile: "config/config.yaml"
 
 
+report: "workflow/report/workflow.rst"
+
+
 include: "workflow/rules/common.smk"
+include: "workflow/rules/runs.smk"
+include: "workflow/rules/figures.smk"
+include: "workflow/rules/compare.smk"
+include: "workflow/rules/report.smk"
 
 
 rule all:
+    default_target: True
     input:
-        resolved_config_path(),
+        LAYOUT.resolved_config(),
+        get_figure_outputs(),
+        get_compare_outputs(),

@@ -1,3 +1,24 @@
-# Profile "smoke": every rule on tiny inputs, for CI (well under a minute).
+# Profile "smoke": every rule on tiny inputs, for CI (`make smoke`; well under a minute).
+# Results go to results/smoke/. Every key is described in workflow/schemas/config.schema.yaml
+# and explained in config/README.md; a key left out takes the schema's default.
 profile: smoke
 seed: 7
+backends: [analytic, event, sensor]
+
+figures:
+  sensor_duration_s: 300
+  fig4: {small_robots: [1, 2, 4], big_robots: [2, 4], runs: 2, duration_s: null}
+  fig5:
+    small_robots: [2]
+    small_periods_s: [8, 40, 120]
+    big_robots: [4]
+    big_periods_s: [28, 140]
+    runs: 2
+    duration_periods: 3
+    series_small_robots: 2
+    series_big_robots: 4
+    series_duration_periods: 2
+    series_runs: 1
+  fig6: {robots: [1, 2, 4], runs: 2, duration_s: null}
+  fig7: {robots: [1, 2], periods_s: [50, 200], changes: 2, runs: 2}
+  fig8: {robots: [1, 2, 4], period_s: 100, changes: 2, runs: 2}

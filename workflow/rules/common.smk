@@ -1,26 +1,67 @@
+# Config validation, the pipeline's plan and every input function (no rules here).
+import sys
+from dataclasses import asdict
+
 import yaml
 
+from swarmmap import sweeps
 from swarmmap.config import validate
 from swarmmap.errors import SwarmmapError
+from swarmmap.paths import FIGURES, layout_for
+from swarmmap.tables import figure_jobs
 
 try:
     config.update(validate(config))
 except SwarmmapError as exc:
     raise SystemExit(f"config error: {exc}")
 
-PROFILE = config["profile"]
-RESULTS = f"results/{PROFILE}"
+LAYOUT = layout_for(config)
+BACKENDS, _skipped = sweeps.available_backends(config["backends"])
+for _line in _skipped:
+    print(_line, file=sys.stderr)
+PLANS = sweeps.plan(config, BACKENDS)
+SPLIT = config["pipeline"]["split_replicas"]
+JOBS = sweeps.run_jobs(PLANS, SPLIT)
 
 
-def resolved_config_path():
-    return f"{RESULTS}/config.resolved.yaml"
+wildcard_constraints:
+    figure="|".join(FIGURES),
+    key=sweeps.KEY_PATTERN,
 
 
-rule resolved_config:
-    output:
-        resolved_config_path(),
-    log:
-        f"{RESULTS}/logs/resolved_config.log",
-    run:
-        with open(output[0], "w") as fh:
-            yaml.safe_dump(dict(config), fh, sort_keys=True)
+def get_run_args(backend):
+    """The `swarmmap run` arguments of a job of `backend`, looked up by its path key."""
+    return lambda wildcards: JOBS[backend][wildcards.key].cli_args()
+
+
+def get_run_files(figure):
+    return [LAYOUT.run(j.backend, j.key) for j in figure_jobs(PLANS[figure], SPLIT)]
+
+
+def get_analytic_points(wildcards):
+    return [a.cli_args() for a in PLANS[wildcards.figure].analytic]
+
+
+def get_analytic_keys(wildcards):
+    return [asdict(a) for a in PLANS[wildcards.figure].analytic]
+
+
+def get_table_inputs(wildcards):
+    """A figure's run results (in figure_jobs order) and, if drawn, its analytic sweep."""
+    inputs = {"runs": get_run_files(wildcards.figure)}
+    if PLANS[wildcards.figure].analytic:
+        inputs["analytic"] = LAYOUT.analytic(wildcards.figure)
+    return inputs
+
+
+def get_figure_outputs():
+    return [LAYOUT.figure(f, ext) for f in FIGURES for ext in ("png", "pdf")]
+
+
+def get_compare_outputs():
+    return [LAYOUT.comparison_csv(), LAYOUT.comparison_md(), LAYOUT.scorecard_csv()]
+
+
+def write_yaml(path, data):
+    with open(path, "w") as fh:
+        yaml.safe_dump(data, fh, sort_keys=True)

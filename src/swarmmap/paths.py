@@ -1,0 +1,99 @@
+"""Where the pipeline puts everything: the results layout of one profile (DESIGN.md, Layout).
+
+Every path the Snakefile, the adapter scripts and the docs use is built here, once; a rule
+passes wildcard patterns (``Layout.table("{figure}")``) and concrete paths through the same
+methods. Nothing reads a value back out of a path: values travel in the rules' params.
+
+``python -m swarmmap.paths report CONFIG`` prints the HTML report's path for a profile (the
+Makefile's ``reproduce`` target uses it).
+"""
+
+from __future__ import annotations
+
+import sys
+from collections.abc import Mapping
+from dataclasses import dataclass
+from typing import Any
+
+__all__ = ["FIGURES", "Layout", "layout_for"]
+
+FIGURES = ("fig4", "fig5", "fig6", "fig7", "fig8")
+
+
+@dataclass(frozen=True)
+class Layout:
+    """The files of one profile under ``results/<profile>/``.
+
+    Parameters
+    ----------
+    root
+        The profile's folder, ``results/<profile>`` (relative to the workflow's directory).
+    """
+
+    root: str
+
+    def resolved_config(self) -> str:
+        """The whole validated config, defaults filled in (written beside the results)."""
+        return f"{self.root}/config.resolved.yaml"
+
+    def run_config(self) -> str:
+        """The config sections a run or an analytic evaluation depends on (not the sweeps)."""
+        return f"{self.root}/config.runs.yaml"
+
+    def run(self, backend: str, key: str) -> str:
+        """A simulated run point's result (one batch, or one replica)."""
+        return f"{self.root}/runs/{backend}/{key}.json"
+
+    def analytic(self, figure: str) -> str:
+        """A figure's whole analytic sweep in one JSON."""
+        return f"{self.root}/analytic/{figure}.json"
+
+    def table(self, figure: str) -> str:
+        """The figure's tidy table (DESIGN.md contract)."""
+        return f"{self.root}/tables/{figure}.csv"
+
+    def runs_table(self, figure: str) -> str:
+        """The per-run values behind the figure's means (for the comparison's tests)."""
+        return f"{self.root}/tables/{figure}_runs.csv"
+
+    def figure(self, figure: str, ext: str) -> str:
+        return f"{self.root}/figures/{figure}.{ext}"
+
+    def comparison_csv(self) -> str:
+        return f"{self.root}/comparison.csv"
+
+    def comparison_md(self) -> str:
+        return f"{self.root}/comparison.md"
+
+    def scorecard_csv(self) -> str:
+        return f"{self.root}/scorecard.csv"
+
+    def report(self) -> str:
+        return f"{self.root}/report.html"
+
+    def log(self, *parts: str) -> str:
+        return f"{self.root}/logs/" + "/".join(parts) + ".log"
+
+
+def layout_for(config: Mapping[str, Any]) -> Layout:
+    """The layout of a validated config's profile."""
+    return Layout(f"results/{config['profile']}")
+
+
+def _main(argv: list[str]) -> int:
+    from swarmmap.config import load_config
+    from swarmmap.errors import SwarmmapError
+
+    if len(argv) != 2 or argv[0] != "report":
+        print("usage: python -m swarmmap.paths report CONFIG", file=sys.stderr)
+        return 2
+    try:
+        print(layout_for(load_config(argv[1])).report())
+    except SwarmmapError as exc:
+        print(f"swarmmap.paths: error: {exc}", file=sys.stderr)
+        return 2
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(_main(sys.argv[1:]))

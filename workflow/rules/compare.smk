@@ -1,0 +1,30 @@
+# Backend against backend at every figure point, and the paper's claims per backend.
+
+
+rule compare:
+    input:
+        tables=expand(LAYOUT.table("{figure}"), figure=FIGURES),
+        runs=expand(LAYOUT.runs_table("{figure}"), figure=FIGURES),
+    output:
+        csv=report(
+            LAYOUT.comparison_csv(),
+            caption="../report/comparison.rst",
+            category="Comparison",
+            labels={"table": "backends at every figure point"},
+        ),
+        scorecard=report(
+            LAYOUT.scorecard_csv(),
+            caption="../report/scorecard.rst",
+            category="Comparison",
+            labels={"table": "scorecard of the paper's claims"},
+        ),
+        md=LAYOUT.comparison_md(),
+    log:
+        LAYOUT.log("compare"),
+    conda:
+        "../envs/swarmmap.yaml"
+    params:
+        thresholds=config["comparison"],
+        profile=config["profile"],
+    script:
+        "../scripts/compare.py"

@@ -1,0 +1,59 @@
+# The runs: one job per simulated run point (or replica), one per figure's analytic sweep.
+
+
+rule run_config:
+    output:
+        LAYOUT.run_config(),
+    log:
+        LAYOUT.log("run_config"),
+    localrule: True
+    params:
+        sections=sweeps.run_config(config),
+    run:
+        write_yaml(output[0], params.sections)
+
+
+rule simulate_event:
+    input:
+        config=LAYOUT.run_config(),
+    output:
+        LAYOUT.run("event", "{key}"),
+    log:
+        LAYOUT.log("runs", "event", "{key}"),
+    conda:
+        "../envs/swarmmap.yaml"
+    params:
+        args=get_run_args("event"),
+    shell:
+        "swarmmap {params.args:q} --config {input.config:q} --out {output:q} > {log:q} 2>&1"
+
+
+rule simulate_sensor:
+    input:
+        config=LAYOUT.run_config(),
+    output:
+        LAYOUT.run("sensor", "{key}"),
+    log:
+        LAYOUT.log("runs", "sensor", "{key}"),
+    conda:
+        "../envs/swarmmap.yaml"
+    params:
+        args=get_run_args("sensor"),
+    shell:
+        "swarmmap {params.args:q} --config {input.config:q} --out {output:q} > {log:q} 2>&1"
+
+
+rule analytic:
+    input:
+        config=LAYOUT.run_config(),
+    output:
+        LAYOUT.analytic("{figure}"),
+    log:
+        LAYOUT.log("analytic", "{figure}"),
+    conda:
+        "../envs/swarmmap.yaml"
+    params:
+        points=get_analytic_points,
+        point_dicts=get_analytic_keys,
+    script:
+        "../scripts/analytic_sweep.py"

@@ -1,0 +1,17 @@
+"""Adapter: a figure's run results -> its tidy table and per-run table (swarmmap.tables)."""
+
+import contextlib
+
+from swarmmap.tables import write_figure_tables
+
+sm = snakemake  # noqa: F821 (injected by Snakemake's script directive)
+with open(sm.log[0], "w") as log, contextlib.redirect_stderr(log):
+    write_figure_tables(
+        sm.params.plan,
+        list(sm.input.runs),
+        sm.params.split_replicas,
+        getattr(sm.input, "analytic", None),
+        sm.params.burn_in_periods,
+        sm.output.table,
+        sm.output.runs,
+    )
