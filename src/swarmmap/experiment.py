@@ -22,6 +22,7 @@ from typing import Any, Literal
 import numpy as np
 
 from swarmmap import __version__
+from swarmmap.environment import Objects
 from swarmmap.errors import ConfigError, SwarmmapError
 from swarmmap.geometry import arena_from_config, check_objects, constants_from_config, primitives
 from swarmmap.scenario import Scenario, Streams
@@ -32,6 +33,7 @@ __all__ = [
     "COMMS",
     "RunSpec",
     "derive_seed",
+    "object_phases",
     "run",
     "run_batch",
     "scenario_for",
@@ -138,6 +140,21 @@ def scenario_for(spec: RunSpec, config: Mapping[str, Any]) -> Scenario:
         ideal=spec.ideal,
         options=config.get(spec.backend, {}),
     )
+
+
+def object_phases(spec: RunSpec, config: Mapping[str, Any]) -> list[float]:
+    """Each object's first relocation time [s] in the run ``spec`` names (``period_s`` set).
+
+    Drawn as the simulating backends draw them: ``Objects`` built first from the run's
+    ``environment`` stream. The analytic backend's series uses it so that its expected curve
+    and a simulated run of the same spec see the same relocations.
+    """
+    if spec.period_s is None:
+        raise ConfigError("--period", None, "a period in seconds (the phases need one)")
+    scenario = scenario_for(spec, config)
+    streams = Streams.from_seed_sequence(seed_sequence(spec))
+    objects = Objects(scenario.arena, scenario.n_objects, spec.period_s, streams.environment)
+    return list(objects.phase_s)
 
 
 def _backend(name: str) -> Callable[[Scenario, Streams], Outcome]:
