@@ -17,7 +17,7 @@ from swarmmap.errors import SwarmmapError
 
 __all__ = ["main"]
 
-COMMANDS = ("run",)
+COMMANDS = ("run", "model")
 
 
 def build_parser() -> Parser:

@@ -1,0 +1,133 @@
+"""The ``consistent`` variant of equation (1): a faithful probability model of the local process.
+
+The process (the one the event backend runs in its ideal mode, DESIGN.md), per step of the
+paper's unit and independently across robots i = 1..N_r and objects j = 1..N_s:
+
+* robot i passes over object j with probability P_s; it then knows j and broadcasts it;
+* a broadcast reaches a given other robot with probability ``h``: in range (P_c) and not lost to
+  interference, i.e. the listener is not broadcasting itself and no third robot in its range is
+  (:func:`hearing_probability`);
+* robot i meets the database with probability P_db; the database then records every location
+  robot i knew before that step (and robot i leaves with the database's copy, which cannot teach
+  the database anything new, so it does not enter the learning time);
+* the database has learned when it holds all N_s locations.
+
+Robot-robot point-to-point exchanges are left out (tests/test_analytic_model.py measures their
+effect with a small Monte Carlo of the same process: a few per cent at most).
+
+Derivation (docs/model.md). Fix T and let L_i be robot i's last database meeting in 1..T (0 if
+none). Given the L_i, object j is still missing at T iff no robot knew it before its own last
+meeting: at every step t, each robot with L_i > t ("constrained") must not learn j. With A(t)
+constrained robots, a step contributes phi(A) = q^A (q + P_s (1-h)^A)^(N_r - A), q = 1 - P_s:
+constrained robots must not see j; the others may, as long as no constrained robot hears them.
+So P(j missing | L) = G = prod_t phi(A(t)), the objects are independent given L, and
+
+    P_success(T) = E[(1 - G)^N_s] = sum_m C(N_s, m) (-1)^m E[G^m].
+
+Read backwards from T, A is a pure-birth chain (each robot not yet met joins with P_db per
+step), so E[G^m] is a product along an (N_r + 1)-state triangular Markov chain, evaluated for all
+T at once by a cascade of first-order recursions: O(N_s N_r^2 T). With one robot it is exactly
+equation (1) with the normalisation removed: the learning time's pmf convolved with
+P_see-database. With h = 0 it reduces to the closed form E[q^(m M)]^N_r, M the steps before a
+robot's last meeting.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numpy.typing import NDArray
+from scipy.signal import lfilter
+from scipy.special import comb
+
+__all__ = [
+    "birth_matrix",
+    "delivery_moments",
+    "delivery_rates",
+    "hearing_probability",
+    "step_factor",
+    "survival_from_moments",
+]
+
+FloatArray = NDArray[np.float64]
+
+
+def hearing_probability(p_s: float, p_c: float, n_robots: int, n_objects: int) -> float:
+    """h: a given other robot receives a broadcast made by a robot that sees an object.
+
+    In range with P_c; lost if the listener broadcasts in the same step (it sees one of the
+    other N_s - 1 objects) or if any of the N_r - 2 third robots broadcasts (it sees any of the
+    N_s objects) while in the listener's range::
+
+        h = P_c (1-P_s)^(N_s-1) (1 - P_c (1 - (1-P_s)^N_s))^(N_r-2)
+
+    Zero with one robot (nobody to hear).
+    """
+    if n_robots < 2:
+        return 0.0
+    log_q = math.log1p(-p_s)
+    emits = -math.expm1(n_objects * log_q)
+    return p_c * math.exp((n_objects - 1) * log_q) * (1.0 - p_c * emits) ** (n_robots - 2)
+
+
+def step_factor(p_s: float, h: float, n_robots: int) -> FloatArray:
+    """phi(A), A = 0..N_r: no robot among A constrained ones learns object j in one step."""
+    a = np.arange(n_robots + 1, dtype=float)
+    q = 1.0 - p_s
+    return q**a * (q + p_s * (1.0 - h) ** a) ** (n_robots - a)
+
+
+def birth_matrix(n_robots: int, p_db: float) -> FloatArray:
+    """B[a, a'] = C(N_r - a, a' - a) P_db^(a'-a) (1-P_db)^(N_r-a'): the backward birth chain."""
+    n = n_robots
+    a = np.arange(n + 1)
+    out = np.zeros((n + 1, n + 1))
+    for i in a:
+        j = np.arange(i, n + 1)
+        out[i, i:] = comb(n - i, j - i) * p_db ** (j - i) * (1.0 - p_db) ** (n - j)
+    return out
+
+
+def delivery_rates(p_s: float, p_db: float, h: float, n_robots: int) -> FloatArray:
+    """Diagonal of the chain for m = 1: phi(a) (1-P_db)^(N_r-a); its maximum is the tail ratio."""
+    a = np.arange(n_robots + 1, dtype=float)
+    return step_factor(p_s, h, n_robots) * (1.0 - p_db) ** (n_robots - a)
+
+
+def delivery_moments(
+    horizon: int, p_s: float, p_db: float, h: float, n_robots: int, max_power: int
+) -> FloatArray:
+    """E[G^m](T) for m = 1..max_power and T = 0..horizon-1, shape (max_power, horizon).
+
+    ``1 - E[G](T)`` is the probability that the database holds one given location by step T.
+    The chain x_s = (x_{s-1} B) * phi^m is lower-triangular in the state order used here
+    (state a feeds states a' >= a), so each state is a first-order recursion driven by the
+    states before it: one ``lfilter`` and one matrix-vector product per state and power.
+    """
+    n = n_robots
+    out = np.ones((max_power, horizon))
+    if horizon <= 2:
+        return out
+    phi = step_factor(p_s, h, n)
+    bm = birth_matrix(n, p_db)
+    diag = np.diag(bm)
+    steps = horizon - 1  # x_0 .. x_{H-2}; E[G^m](T) = sum_a x_{T-1}(a) for T >= 1
+    for m in range(1, max_power + 1):
+        pm = phi**m
+        c = pm * diag
+        x = np.zeros((n + 1, steps))
+        x[0] = np.exp(np.arange(steps) * math.log(c[0])) if c[0] > 0 else np.eye(1, steps)[0]
+        for k in range(1, n + 1):
+            drive = pm[k] * (bm[:k, k] @ x[:k, :-1])  # u_s for s = 1..steps-1
+            x[k, 1:] = lfilter([1.0], [1.0, -c[k]], drive)
+        out[m - 1, 1:] = x.sum(axis=0)
+    return out
+
+
+def survival_from_moments(moments: FloatArray, n_objects: int) -> FloatArray:
+    """1 - P_success(T) = 1 - E[(1-G)^N_s] = sum_{m>=1} C(N_s, m) (-1)^(m+1) E[G^m]."""
+    m = np.arange(1, n_objects + 1)
+    coef = comb(n_objects, m) * np.where(m % 2 == 1, 1.0, -1.0)
+    s = coef @ moments[:n_objects]
+    return np.clip(s, 0.0, 1.0)

@@ -1,0 +1,138 @@
+"""``swarmmap model``: the analytic backend, the paper's equations of section 3 (docs/model.md).
+
+Prints the learning time's mean, median, spread and quantiles (E[T] = sum_T (1 - P_success(T))
+on the model's step grid, truncated only where the neglected tail is below 1e-9 steps); with
+``--period`` the expected mean numbers of correctly and incorrectly learned locations (the
+dynamic extension); with ``--series`` the expected counts along a run whose object phases are
+those of the simulated run with the same ``--seed`` (replica 0).
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from typing import Any
+
+from swarmmap.analytic import VARIANTS, model_result
+from swarmmap.cli.common import add_world_flags, config_from_args, nonnegative_int, positive_float
+from swarmmap.errors import ConfigError
+from swarmmap.experiment import RunSpec, dumps, object_phases
+
+__all__ = ["add_parser", "main"]
+
+
+def add_parser(sub: Any) -> None:
+    p = sub.add_parser(
+        "model",
+        help="evaluate the paper's probabilistic model (analytic backend)",
+        description=__doc__,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    add_world_flags(p)
+    p.add_argument(
+        "--variant",
+        choices=VARIANTS,
+        default="as_printed",
+        help="as_printed (default): the equations as printed; consistent: a probability model "
+        "of the simulated process; unnormalised (local only): eq. (1) without its normalisation",
+    )
+    p.add_argument(
+        "--duration",
+        type=positive_float,
+        metavar="S",
+        help="with --period: average over a run of S seconds (default: stationary); "
+        "with --series: the run to sample",
+    )
+    p.add_argument(
+        "--series",
+        action="store_true",
+        help="expected correct/incorrect along [0, S] every run.sample_dt_s (needs --period, "
+        "--duration)",
+    )
+    p.add_argument(
+        "--seed",
+        type=nonnegative_int,
+        default=0,
+        metavar="SEED",
+        help="root seed whose object phases the series uses (as swarmmap run --seed)",
+    )
+    p.set_defaults(handler=main)
+
+
+def main(args: argparse.Namespace) -> int:
+    config = config_from_args(args)
+    phases = None
+    if args.series:
+        if args.period is None or args.duration is None:
+            raise ConfigError("--series", True, "together with --period P and --duration S")
+        spec = RunSpec(
+            backend="event",
+            comm=args.comm,
+            arena=args.arena,
+            n_robots=args.robots,
+            n_objects=args.objects,
+            period_s=args.period,
+            duration_s=args.duration,
+            seed=args.seed,
+            overrides=tuple(args.overrides),
+        )
+        phases = object_phases(spec, config)
+    out = model_result(
+        config,
+        comm=args.comm,
+        arena=args.arena,
+        n_robots=args.robots,
+        n_objects=args.objects,
+        period_s=args.period,
+        variant=args.variant,
+        duration_s=args.duration,
+        phases_s=phases,
+        seed=args.seed if args.series else None,
+    )
+    if args.json:
+        sys.stdout.write(dumps(out))
+    else:
+        _print_human(out)
+    return 0
+
+
+def _fmt(x: float | None, unit: str = " s") -> str:
+    return "infinite" if x is None else f"{x:.1f}{unit}"
+
+
+def _print_human(out: dict[str, Any]) -> None:
+    p = out["primitives"]
+    print(
+        f"analytic ({out['variant']}) {out['comm']} {out['arena']} arena, "
+        f"{out['n_robots']} robots, {out['n_objects']} objects"
+    )
+    print(
+        f"  P_s {p['p_s']:.4g}, P_r {p['p_r']:.4g}, P_db {p['p_db']:.4g}, P_c {p['p_c']:.4g}, "
+        f"step {p['step_s']:.4g} s"
+    )
+    q = out["quantiles_s"]
+    print(
+        f"  learning time: mean {_fmt(out['mean_time_s'])}, median {_fmt(out['median_time_s'])}, "
+        f"std {_fmt(out['std_time_s'])}"
+    )
+    print("  quantiles: " + ", ".join(f"{k}: {_fmt(v)}" for k, v in q.items()))
+    tail = out["tail_below"]
+    how = "truncated" if out["tail_method"] == "truncated" else "summed with Hurwitz zeta"
+    print(
+        f"  tail {how} at {out['horizon_steps']} steps; neglected part of E[T] below "
+        + ("(diverges)" if tail is None else f"{tail:.1e} steps")
+    )
+    for note in out["notes"]:
+        print(f"  note: {note}")
+    if "mean_correct" in out:
+        over = {"stationary": "a long run", "run": "the run"}.get(
+            out["mean_over"], f"{out['duration_s']:g} s"
+        )
+        inc = out["mean_incorrect"]
+        print(
+            f"  P = {out['period_s']:g} s, mean over {over}: correct "
+            f"{out['mean_correct']:.3f}, incorrect " + ("infinite" if inc is None else f"{inc:.3f}")
+        )
+    if "series" in out:
+        s = out["series"]
+        print(f"  series: {len(s['time_s'])} samples (seed {out['seed']}); use --json for values")
