@@ -1,0 +1,129 @@
+"""Fake backends for the pipeline's tests: results that follow the run contract, cheaply.
+
+The fake simulator learns each object after an exponential time of mean ``200 / N_r`` s (so the
+learning time falls with N_r and saturates), and in a dynamic run holds random counts whose
+spread shrinks with N_r; the fake model returns the matching expectations. Nothing here claims
+to be the paper's system: it only feeds the tables, figures and comparison real-shaped data.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import asdict
+from pathlib import Path
+
+import numpy as np
+
+from swarmmap import experiment, sweeps
+from swarmmap.config import apply_overrides, validate
+from swarmmap.experiment import RunSpec, write_json
+from swarmmap.paths import Layout
+from swarmmap.tables import analytic_sweep_dict, figure_jobs, write_figure_tables
+from swarmmap.trace import DatabaseTrace, Outcome
+
+ALL = ["analytic", "event", "sensor"]
+
+
+def fake_simulate(scenario, streams):
+    rng = streams.motion
+    n_s, n_r = scenario.n_objects, scenario.n_robots
+    trace = DatabaseTrace(n_s)
+    if scenario.period_s is None:
+        times = np.sort(rng.exponential(200.0 / n_r, n_s)) + 5.0
+        end = scenario.end_s
+        for k, t in enumerate(times):
+            if t > end:
+                break
+            trace.record(float(t), k + 1, 0)
+        learned = trace.learning_time_s
+        duration = scenario.duration_s or (learned if learned is not None else end)
+        capped = scenario.duration_s is None and learned is None
+    else:
+        duration = scenario.duration_s
+        t = 0.0
+        frac = min(1.0, scenario.period_s / 100.0)
+        while True:
+            t += rng.exponential(scenario.period_s / 4)
+            if t >= duration:
+                break
+            spread = 1.0 / math.sqrt(n_r)
+            c = int(
+                np.clip(round(n_s * (0.5 + 0.4 * frac) + rng.normal(0, spread * n_s / 3)), 0, n_s)
+            )
+            i = int(np.clip(round(n_s * 0.5 * (1 - frac) + rng.normal(0, 0.3)), 0, n_s))
+            trace.record(t, c, i)
+        capped = False
+    return Outcome(trace, float(duration), capped, events={"sighting": len(trace.time_s)})
+
+
+def fake_model(point: sweeps.AnalyticPoint, n_objects: int) -> dict:
+    n = point.n_robots
+    scale = 1.2 if point.overrides else 1.0
+    out = {
+        "mean_time_s": 200.0 / n / scale * sum(1 / k for k in range(1, n_objects + 1)) + 5,
+        "std_time_s": 150.0 / n,
+        "variant": point.model_variant,
+    }
+    if point.period_s is not None:
+        frac = min(1.0, point.period_s / 100.0)
+        out["mean_correct"] = n_objects * (0.5 + 0.4 * frac)
+        out["mean_incorrect"] = n_objects * 0.5 * (1 - frac)
+    if point.series_duration_s is not None:
+        t = np.arange(0.0, point.series_duration_s + 1e-9, 1.0)
+        c = n_objects * (1 - np.exp(-t / (50.0 / n))) * (0.9 + 0.1 * np.cos(t / 7))
+        out["series"] = {
+            "time_s": t.tolist(),
+            "correct": c.tolist(),
+            "incorrect": (0.1 * c).tolist(),
+        }
+    return out
+
+
+def build_tables(root: Path, config, backends=ALL, monkeypatch=None) -> dict[str, tuple[str, str]]:
+    """Fake every run and analytic point of every figure; write the tables under ``root``."""
+    layout = Layout(str(root))
+    plans = sweeps.plan(config, backends)
+    split = config["pipeline"]["split_replicas"]
+    monkeypatch.setattr(experiment, "_backend", lambda name: fake_simulate)
+    out = {}
+    for name, fig in plans.items():
+        files = []
+        for job in figure_jobs(fig, split):
+            path = layout.run(job.backend, job.key)
+            files.append(path)
+            if Path(path).exists():
+                continue
+            p = job.point
+            spec = RunSpec(
+                backend=p.backend,
+                comm=p.comm,
+                arena=p.arena,
+                n_robots=p.n_robots,
+                period_s=p.period_s,
+                duration_s=p.duration_s,
+                seed=p.seed,
+                ideal=p.variant == "ideal",
+                overrides=p.overrides,
+            )
+            cfg = validate(apply_overrides(config, p.overrides))
+            replicas = range(p.runs) if job.replica is None else [job.replica]
+            specs = [RunSpec(**{**spec.__dict__, "replica": i}) for i in replicas]
+            results = [experiment.run(s, cfg) for s in specs]
+            write_json(
+                path,
+                experiment.summarise(specs[0], results) if len(results) > 1 else results[0],
+            )
+        analytic = None
+        if fig.analytic:
+            analytic = layout.analytic(name)
+            n_obj = {"small": 4, "big": 10, "square": 4}
+            write_json(
+                analytic,
+                analytic_sweep_dict(
+                    (asdict(a), fake_model(a, n_obj[a.arena])) for a in fig.analytic
+                ),
+            )
+        table, runs = layout.table(name), layout.runs_table(name)
+        write_figure_tables(fig.as_dict(), files, split, analytic, 1.0, table, runs)
+        out[name] = (table, runs)
+    return out

@@ -1,0 +1,241 @@
+"""Backend comparison statistics and the paper-claims scorecard, on tables built by hand."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from scipy import stats
+
+from swarmmap.compare import (
+    CLAIMS,
+    Thresholds,
+    compare_points,
+    comparison_markdown,
+    falls,
+    rises,
+    saturates,
+    scorecard,
+)
+
+TH = Thresholds()
+
+
+def _run(figure, panel, backend, variant, n, metric, value, period=None, replica=0):
+    return {
+        "figure": figure,
+        "panel": panel,
+        "backend": backend,
+        "variant": variant,
+        "comm": "global",
+        "arena": "square",
+        "n_robots": n,
+        "period_s": period,
+        "replica": None if backend == "analytic" else replica,
+        "metric": metric,
+        "value": value,
+    }
+
+
+def _row(figure, panel, backend, variant, n, metric, mean, std=None, period=None):
+    return {
+        "figure": figure,
+        "panel": panel,
+        "backend": backend,
+        "variant": variant,
+        "comm": "global",
+        "arena": "square",
+        "n_robots": n,
+        "period_s": period,
+        "time_s": None,
+        "metric": metric,
+        "mean": mean,
+        "std": std,
+        "n_runs": None if backend == "analytic" else 10,
+        "n_censored": None if backend == "analytic" else 0,
+    }
+
+
+def test_trend_tests():
+    assert falls([1, 2, 3, 4], [4, 3, 2, 1], 0.8)[0]
+    assert not falls([1, 2, 3, 4], [4, 1, 3, 2], 0.8)[0]  # rho = -0.4
+    assert not falls([1, 2, 3, 4], [2, 2, 2, 2], 0.8)[0]
+    assert falls([1, 2], [5, 3], 0.8)[0]
+    assert rises([50, 100, 200], [1, 2, 3], 0.8)[0]
+    assert not rises([50, 100, 200], [3, 2, 1], 0.8)[0]
+
+
+def test_saturation_test():
+    n = [1, 2, 3, 4]
+    ok, text = saturates(n, [100 / k for k in n], 0.5)
+    assert ok
+    assert "ratio 0.25" in text  # (50 - 25) / 2 over (100 - 50) / 1
+    assert not saturates(n, [100 - 20 * k for k in n], 0.5)[0]  # linear: ratio 1
+    assert saturates([1, 2], [2, 1], 0.5)[0] is None
+    assert not saturates(n, [1, 2, 3, 4], 0.5)[0]  # rising: no drop at all
+
+
+def test_welch_and_ks_between_simulations():
+    rng = np.random.default_rng(3)
+    a = rng.exponential(100, 12)
+    b = rng.exponential(140, 9)
+    rows = [
+        _run("fig6", "square", "event", "default", 2, "learning_time_s", v, replica=i)
+        for i, v in enumerate(a)
+    ]
+    rows += [
+        _run("fig6", "square", "sensor", "default", 2, "learning_time_s", v, replica=i)
+        for i, v in enumerate(b)
+    ]
+    rows.append(_run("fig6", "square", "sensor", "default", 2, "learning_time_s", None, replica=9))
+    (out,) = compare_points(rows, 0.05)
+    assert (out["backend_a"], out["backend_b"]) == ("event", "sensor")
+    assert out["n_a"] == 12
+    assert out["n_b"] == 9
+    assert out["n_censored_b"] == 1
+    assert out["rel_diff"] == pytest.approx((b.mean() - a.mean()) / a.mean())
+    t = stats.ttest_ind(a, b, equal_var=False)
+    assert out["t_test"] == "welch"
+    assert out["t_p"] == pytest.approx(t.pvalue)
+    ks = stats.ks_2samp(a, b)
+    assert out["ks_test"] == "ks_2samp"
+    assert out["ks_p"] == pytest.approx(ks.pvalue)
+    assert out["differ"] == (min(t.pvalue, ks.pvalue) < 0.05)
+
+
+def test_simulation_against_the_model_is_a_one_sample_test():
+    values = [3.1, 2.9, 3.4, 3.0, 2.7]
+    rows = [_run("fig7", "square", "analytic", "as_printed", 2, "mean_correct", 3.5, 100)]
+    rows.append(_run("fig7", "square", "analytic", "consistent", 2, "mean_correct", 3.2, 100))
+    rows += [
+        _run("fig7", "square", "event", "default", 2, "mean_correct", v, 100, i)
+        for i, v in enumerate(values)
+    ]
+    out = compare_points(rows)
+    assert len(out) == 2  # analytic vs analytic is not a comparison
+    first = out[0]
+    assert first["variant_a"] == "as_printed"
+    assert first["t_test"] == "one_sample_t"
+    assert first["t_p"] == pytest.approx(stats.ttest_1samp(values, 3.5).pvalue)
+    assert first.get("ks_test") is None  # not a learning time
+    assert first["n_a"] is None
+
+
+def test_one_sample_ks_against_a_model_cdf():
+    rng = np.random.default_rng(5)
+    values = rng.exponential(50, 30)
+    rows = [_run("fig6", "square", "analytic", "as_printed", 1, "learning_time_s", 50.0)]
+    rows += [
+        _run("fig6", "square", "event", "default", 1, "learning_time_s", v, replica=i)
+        for i, v in enumerate(values)
+    ]
+    cdf = stats.expon(scale=50).cdf
+    (out,) = compare_points(rows, cdfs={("fig6", "square", 1, "as_printed"): cdf})
+    assert out["ks_test"] == "ks_1samp"
+    assert out["ks_p"] == pytest.approx(stats.kstest(values, cdf).pvalue)
+
+
+def _static(backend, times, stds, figure="fig6", panel="square"):
+    return [
+        _row(
+            figure,
+            panel,
+            backend,
+            "default" if backend != "analytic" else "as_printed",
+            n,
+            "learning_time_s",
+            t,
+            s,
+        )
+        for n, t, s in zip((1, 2, 3, 4), times, stds, strict=True)
+    ]
+
+
+def test_scorecard_passes_and_fails_are_both_reported():
+    good = _static("event", [400, 210, 150, 120], [200, 100, 70, 50])
+    bad = _static("sensor", [100, 150, 200, 260], [10, 20, 30, 40])
+    cards = scorecard(good + bad, [], TH)
+    by = {(c["claim"], c["backend"]): c for c in cards}
+    assert by[("C1", "event")]["verdict"] == "PASS"
+    assert by[("C2", "event")]["verdict"] == "PASS"
+    assert by[("C1", "sensor")]["verdict"] == "FAIL"
+    assert by[("C2", "sensor")]["verdict"] == "FAIL"
+    assert "rho=1.00" in by[("C1", "sensor")]["evidence"]
+    md = comparison_markdown([], cards, TH, "test")
+    assert md.count("**FAIL**") >= 2
+    for claim in CLAIMS:
+        assert claim in md
+
+
+def test_linear_decrease_falls_but_does_not_saturate():
+    cards = scorecard(_static("event", [400, 300, 200, 100], [4, 3, 2, 1]), [], TH)
+    c1 = next(c for c in cards if c["claim"] == "C1")
+    assert c1["verdict"] == "FAIL"
+    assert "falls: yes" in c1["evidence"]
+    assert "saturates: no" in c1["evidence"]
+
+
+def _dynamic(backend, n, rows_by_period, variant="default"):
+    out = []
+    for p, (c, i) in rows_by_period.items():
+        out.append(_row("fig7", "square", backend, variant, n, "mean_correct", c, 0.1, p))
+        out.append(_row("fig7", "square", backend, variant, n, "mean_incorrect", i, 0.1, p))
+    return out
+
+
+def test_minimal_learning_time_claim():
+    static = _static("event", [120, 80, 60, 50], [1, 1, 1, 1])
+    # N = 2: T_min = 80 s. Below: P = 50 (about as many wrong as right); above: 100, 200.
+    ok = _dynamic("event", 2, {50: (2.0, 1.8), 100: (3.0, 1.0), 200: (3.6, 0.4)})
+    cards = scorecard(static + ok, [], TH)
+    c3 = next(c for c in cards if c["claim"] == "C3")
+    assert c3["verdict"] == "PASS"
+    assert "T_min=80 s" in c3["evidence"]
+    # too few wrong locations below T_min, and correct falling above it
+    bad = _dynamic("event", 2, {50: (3.0, 0.5), 100: (3.0, 1.0), 200: (2.0, 1.5)})
+    c3 = next(c for c in scorecard(static + bad, [], TH) if c["claim"] == "C3")
+    assert c3["verdict"] == "FAIL"
+    # every period above T_min at N = 4 (T_min = 50): below is N/A, above is tested
+    above = _dynamic("event", 4, {60: (2.0, 1.0), 100: (3.0, 0.5), 200: (3.8, 0.1)})
+    c3 = next(c for c in scorecard(static + above, [], TH) if c["claim"] == "C3")
+    assert c3["verdict"] == "PASS"
+    assert "N/A" in c3["evidence"]
+    # no static learning time for the series: not testable
+    other = _dynamic("sensor", 2, {50: (2.0, 1.8), 100: (3.0, 1.0)})
+    c3 = next(c for c in scorecard(static + other, [], TH) if c["backend"] == "sensor")
+    assert c3["verdict"] == "N/A"
+
+
+def test_fluctuation_claim():
+    rows = []
+    for n, level in ((1, 1.2), (2, 0.9), (3, 0.7), (4, 0.5)):
+        for k in range(3):
+            rows.append(
+                _run(
+                    "fig8",
+                    f"robots-{n}",
+                    "event",
+                    "default",
+                    n,
+                    "fluctuation_correct",
+                    level + 0.01 * k,
+                    100,
+                    k,
+                )
+            )
+            rows.append(
+                _run(
+                    "fig8",
+                    f"robots-{n}",
+                    "sensor",
+                    "default",
+                    n,
+                    "fluctuation_correct",
+                    0.5 + 0.1 * n,
+                    100,
+                    k,
+                )
+            )
+    cards = {c["backend"]: c for c in scorecard([], rows, TH) if c["claim"] == "C4"}
+    assert cards["event"]["verdict"] == "PASS"
+    assert cards["sensor"]["verdict"] == "FAIL"
+    assert "N=1: 1.21" in cards["event"]["evidence"]

@@ -1,0 +1,147 @@
+"""The pipeline's plan: which points each figure needs, their seeds, keys and command lines."""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+import pytest
+
+from swarmmap import sweeps
+from swarmmap.cli import build_parser
+from swarmmap.config import load_config
+from swarmmap.paths import FIGURES, Layout, _main
+
+ROOT = Path(__file__).resolve().parents[1]
+ALL = ["analytic", "event", "sensor"]
+
+
+@pytest.fixture(scope="module")
+def paper():
+    return load_config(ROOT / "config" / "paper.yaml")
+
+
+@pytest.fixture(scope="module")
+def smoke():
+    return load_config(ROOT / "config" / "smoke.yaml")
+
+
+def test_paper_protocol_point_counts(paper):
+    plans = sweeps.plan(paper, ALL)
+    fig4 = plans["fig4"]
+    # 10 + 15 robot counts x (event, event --ideal, sensor)
+    assert len(fig4.sims) == 3 * 25
+    assert {s.runs for s in fig4.sims} == {10}
+    assert {s.duration_s for s in fig4.sims if s.backend == "event"} == {1000.0}
+    top = [p for p in plans["fig5"].panels if p.kind == "means"]
+    assert [len(p.sims) for p in top] == [2 * 3 * 15, 2 * 3 * 15]
+    small = next(p for p in top if p.arena == "small")
+    periods = sorted({s.period_s for s in small.sims})
+    assert periods == [8.0 * k for k in range(1, 16)]
+    event = [s for s in small.sims if s.backend == "event" and s.period_s == 120]
+    assert {s.duration_s for s in event} == {5000 * 120.0}
+    assert [p.name for p in plans["fig8"].panels] == [f"robots-{n}" for n in (1, 2, 3, 4)]
+    fit = [a for a in plans["fig6"].analytic if a.overrides]
+    assert {a.variant for a in fit} == {"as_printed_ps1.2"}
+    assert all(a.overrides == ("model.p_s_scale=1.2",) for a in fit)
+
+
+def test_sensor_cap_and_sample_interval(paper):
+    plans = sweeps.plan(paper, ALL)
+    cap = paper["figures"]["sensor_duration_s"]
+    assert cap is not None
+    top = [s for p in plans["fig5"].panels if p.kind == "means" for s in p.sims]
+    for s in top:
+        if s.backend == "sensor":
+            assert s.duration_s == min(cap, 5000 * s.period_s)
+    # long mean-only runs record at most max_samples regular samples
+    long = next(s for s in top if s.backend == "event" and s.period_s == 420)
+    assert long.overrides == (f"run.sample_dt_s={5000 * 420 / 2000:g}",)
+
+
+def test_seed_is_shared_across_backends_and_durations(paper):
+    plans = sweeps.plan(paper, ALL)
+    by_point = {}
+    for fig in plans.values():
+        for s in fig.sims:
+            by_point.setdefault((s.comm, s.arena, s.n_robots, s.period_s), set()).add(s.seed)
+        for a in fig.analytic:
+            if a.series_duration_s is not None:
+                by_point.setdefault((a.comm, a.arena, a.n_robots, a.period_s), set()).add(a.seed)
+    assert all(len(seeds) == 1 for seeds in by_point.values())
+    assert len({next(iter(s)) for s in by_point.values()}) == len(by_point)
+
+
+def test_shared_points_are_one_job(paper):
+    plans = sweeps.plan(paper, ALL)
+    jobs = sweeps.run_jobs(plans, ["sensor"])
+    fig7 = {s.key for s in plans["fig7"].sims if s.backend == "event" and s.period_s == 100}
+    fig8 = {s.key for s in plans["fig8"].sims if s.backend == "event"}
+    assert fig8 <= fig7  # figure 8's runs are figure 7's at P = 100 s
+    event_points = {s for f in plans.values() for s in f.sims if s.backend == "event"}
+    assert len(jobs["event"]) == len({s.key for s in event_points})
+    sensor_points = {s for f in plans.values() for s in f.sims if s.backend == "sensor"}
+    assert len(jobs["sensor"]) == sum(s.runs for s in sensor_points)
+
+
+def test_keys_match_the_wildcard_pattern_and_are_unique(paper, smoke):
+    pattern = re.compile(sweeps.KEY_PATTERN)
+    for cfg in (paper, smoke):
+        plans = sweeps.plan(cfg, ALL)
+        for split in ([], ["event", "sensor"]):
+            jobs = sweeps.run_jobs(plans, split)
+            for backend in jobs:
+                for key in jobs[backend]:
+                    assert pattern.fullmatch(key), key
+                    assert "{" not in key
+
+
+def test_command_lines_parse_and_name_the_point(smoke):
+    parser = build_parser()
+    jobs = sweeps.run_jobs(sweeps.plan(smoke, ALL), ["sensor"])
+    for backend in jobs:
+        for job in jobs[backend].values():
+            args = parser.parse_args([*job.cli_args(), "--out", "x.json"])
+            spec = job.expected_spec()
+            assert args.backend == spec["backend"]
+            assert args.robots == spec["n_robots"]
+            assert args.period == spec["period_s"]
+            assert args.duration == spec["duration_s"]
+            assert args.seed == spec["seed"]
+            assert args.ideal == spec["ideal"]
+            assert args.overrides == spec["overrides"]
+            assert (args.replica is None) == (job.replica is None)
+
+
+def test_backends_filter_and_availability(smoke):
+    plans = sweeps.plan(smoke, ["analytic"])
+    assert all(not f.sims for f in plans.values())
+    assert all(f.analytic for f in plans.values())
+    ok, skipped = sweeps.available_backends(["analytic", "sensor"])
+    assert set(ok) | {line.split()[2] for line in skipped} == {"analytic", "sensor"}
+    assert all(line.count("\n") == 0 for line in skipped)
+
+
+def test_per_figure_backends(smoke):
+    cfg = load_config(ROOT / "config" / "smoke.yaml", ["figures.fig6.backends=[analytic]"])
+    plans = sweeps.plan(cfg, ALL)
+    assert not plans["fig6"].sims
+    assert plans["fig6"].analytic
+    assert plans["fig4"].sims
+
+
+def test_plan_round_trips_through_params(smoke):
+    for fig in sweeps.plan(smoke, ALL).values():
+        assert sweeps.FigurePlan.from_dict(fig.as_dict()) == fig
+
+
+def test_layout_and_report_path(capsys):
+    lay = Layout("results/x")
+    assert lay.table("fig4") == "results/x/tables/fig4.csv"
+    assert lay.figure("fig5", "pdf") == "results/x/figures/fig5.pdf"
+    assert lay.log("runs", "event", "k") == "results/x/logs/runs/event/k.log"
+    assert FIGURES == ("fig4", "fig5", "fig6", "fig7", "fig8")
+    assert _main(["report", str(ROOT / "config" / "smoke.yaml")]) == 0
+    assert capsys.readouterr().out.strip() == "results/smoke/report.html"
+    assert _main(["report", "/nonexistent.yaml"]) == 2
+    assert "--config" in capsys.readouterr().err
