@@ -29,3 +29,8 @@ class ConfigError(SwarmmapError):
         self.value = value
         self.allowed = allowed
         super().__init__(f"{field}: {value!r} is not allowed; expected {allowed}")
+
+    def __reduce__(self) -> tuple[Any, ...]:
+        # Pickle by the constructor's arguments, not ``args`` (the message): a backend's error
+        # raised in a worker process of run_batch must reach the CLI as a ConfigError.
+        return (type(self), (self.field, self.value, self.allowed))
