@@ -146,8 +146,274 @@ properties:
           object_area_m2: {type: number, exclusiveMinimum: 0, maximum: 100, default: 0.030625, description: "S_s = 0.35*0.35/4 as printed in section 3.2 [m^2]."}
           database_radius_m: {type: number, exclusiveMinimum: 0, maximum: 10, default: 0.1, description: "Radius of S_d; used only under local communication (the paper's square set-up is global, the database an off-arena station)."}
 
-  # <<event section: issue 3 inserts the `event:` property here>>
-  # <<sensor section: issue 4 inserts the `sensor:` property here>>
+  event:
+    type: object
+    additionalProperties: false
+    default: {}
+    description: >
+      The event backend (issue 3, docs/event-backend.md): a simpy simulation in model steps.
+      Its rates are model's (P_s, P_r, P_db, P_c, with their scales and calibrated overrides).
+    properties:
+      global_forgetting:
+        type: string
+        enum: [broadcast, none]
+        default: broadcast
+        description: >
+          How the database forgets under global communication, which the paper leaves open.
+          broadcast: a robot whose crossing without detection turns one of its entries with
+          w > 1 to 1 (rule 2) broadcasts (z, 1, t), heard (rule 3) and jammed like a sighting;
+          none: only sightings are broadcast (section 5's text) and the database never forgets.
+      ring_weights:
+        type: object
+        additionalProperties: false
+        default: {}
+        description: >
+          Share of a robot's zone crossings that falls in each ring of an arena (normalised;
+          split evenly among the ring's zones), e.g. measured by the sensor backend; null takes
+          each ring's share of the arena's area (uniform coverage, section 3.1).
+        properties:
+          small: {type: ["array", "null"], items: {type: number, exclusiveMinimum: 0}, default: null, description: "5 ring weights of the small arena (ring 0 at the centre), or null."}
+          big: {type: ["array", "null"], items: {type: number, exclusiveMinimum: 0}, default: null, description: "10 ring weights of the big arena (ring 0 at the centre), or null."}
+          square: {type: ["array", "null"], items: {type: number, exclusiveMinimum: 0}, default: null, description: "ceil(grid/2) weights of the square arena's shells (0 at the centre), or null."}
+      plain:
+        type: boolean
+        default: false
+        description: >
+          Schedule every zone crossing as its own event instead of drawing the ones without
+          detection lazily: the slow reference of the lazy scheme, same distribution of every
+          output (tests/test_events_lazy.py).
+  sensor:
+    type: object
+    additionalProperties: false
+    default: {}
+    description: >
+      The sensor backend (issue 4): a pymunk simulation of Khepera-like robots standing in for
+      the paper's Webots runs (sections 2.1-2.3). docs/sensor-backend.md explains every choice.
+    properties:
+      control_dt_s:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1
+        default: 0.05
+        description: "Control cycle [s]: sensors read, controller run, radio resolved once per cycle (section 2.3, figure 5: 1 processing cycle is 0.05 s)."
+      substeps:
+        type: integer
+        minimum: 1
+        maximum: 50
+        default: 2
+        description: Fixed pymunk physics substeps per control cycle.
+      solver_iterations:
+        type: integer
+        minimum: 1
+        maximum: 100
+        default: 10
+        description: pymunk's constraint solver iterations per substep.
+      collision_slop_m:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 0.01
+        default: 0.0005
+        description: "Allowed overlap of colliding shapes [m] (pymunk's default 0.1 is 10 cm in metre units)."
+      wall_segments:
+        type: integer
+        minimum: 16
+        maximum: 4096
+        default: 256
+        description: Straight segments of the round arena's wall in the physics (the IR model uses the exact circle).
+      robot_mass_kg:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 100
+        default: 0.08
+        description: "Mass of a robot [kg] (a Khepera weighs about 80 g)."
+      wheel_base_m:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1
+        default: 0.053
+        description: "Distance between the two wheels [m] (Khepera: 53 mm)."
+      drive_max_force_n:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1000
+        default: 2.0
+        description: "Largest force the wheels exert to follow the commanded velocity [N] (the kinematic control body's PivotJoint)."
+      slip_noise:
+        type: number
+        minimum: 0
+        maximum: 1
+        default: 0.1
+        description: "Wheel slip: each wheel's actual speed is its commanded speed times (1 + slip_noise * N(0, 1)), drawn every cycle; the wheel counters see the commanded speed."
+      ir_range_m:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1
+        default: 0.05
+        description: "Range of the IR proximity sensors from the robot's body [m]; a reading is 1 - distance/range, clipped to [0, 1]."
+      ir_noise:
+        type: number
+        minimum: 0
+        maximum: 1
+        default: 0.02
+        description: "Standard deviation of the additive Gaussian noise on every IR reading (readings clipped to [0, 1])."
+      ir_angles_deg:
+        type: array
+        items: {type: number, minimum: -180, maximum: 180}
+        minItems: 8
+        maxItems: 8
+        default: [90, 45, 12, -12, -45, -90, -150, 150]
+        description: "Directions of the 8 obstacle IR sensors relative to the heading [degrees, counter-clockwise]: six in front, two at the back (section 2.2)."
+      wall_ir_angle_deg:
+        type: number
+        minimum: -180
+        maximum: 180
+        default: 0
+        description: "Direction of the 9th IR sensor, which sees walls only (section 2.1) [degrees]."
+      ground_error:
+        type: number
+        minimum: 0
+        maximum: 0.5
+        default: 0.0
+        description: Probability per cycle that the ground sensor reads patch for bare floor or the reverse.
+      compass_resolution_deg:
+        type: number
+        minimum: 0
+        maximum: 90
+        default: 5
+        description: "The compass's precision [degrees]: its reading is quantised to this step (section 2.1); 0 is exact."
+      compass_noise_deg:
+        type: number
+        minimum: 0
+        maximum: 90
+        default: 0
+        description: "Standard deviation of Gaussian noise on the compass before quantisation [degrees]."
+      positioning:
+        type: string
+        enum: [auto, odometry, kps]
+        default: auto
+        description: >
+          How a robot knows its position: odometry (wheel counters and compass, reset on meeting
+          the database or hitting a wall, section 2.1), kps (a positioning system with
+          kps_noise_m precision, section 2.2), or auto: kps in the square arena, odometry in the
+          round ones.
+      kps_noise_m:
+        type: number
+        minimum: 0
+        maximum: 1
+        default: 0.005
+        description: "Standard deviation of the positioning system's error on each coordinate [m] (section 2.2: 5 mm)."
+      wall_reset:
+        type: string
+        enum: [full, radial, none]
+        default: full
+        description: >
+          Odometry reset on hitting a wall (9th IR above wall_reset_ir): full sets the estimate to
+          the true position (section 2.1), radial only corrects the distance to the centre, none
+          never resets on walls.
+      wall_reset_ir:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1
+        default: 0.5
+        description: Reading of the 9th (walls-only) IR sensor above which the robot knows it is at a wall.
+      meeting_ir:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1
+        default: 0.1
+        description: >
+          A meeting (of two workers, or of a worker and the database) starts when an obstacle
+          IR ray of one of them reads the other at or above this value (section 2.3: robots
+          detect each other by IR).
+      meeting_release_m:
+        type: number
+        minimum: 0
+        maximum: 1
+        default: 0.02
+        description: >
+          A meeting ends when the two centres are farther apart than two robot radii plus
+          ir_range_m plus this margin [m]; the pair can meet again only after that.
+      avoidance:
+        type: object
+        additionalProperties: false
+        default: {}
+        description: >
+          Obstacle avoidance, a one-layer linear network from the 8 IR readings to the two wheel
+          speeds (section 2.3): speed = top speed * clip(bias + weights . readings, -1, 1).
+        properties:
+          bias:
+            type: array
+            items: {type: number, minimum: -1, maximum: 1}
+            minItems: 2
+            maxItems: 2
+            default: [1.0, 1.0]
+            description: Left and right wheel speed with no obstacle, as fractions of the top speed.
+          left:
+            type: array
+            items: {type: number, minimum: -10, maximum: 10}
+            minItems: 8
+            maxItems: 8
+            default: [0.4, 1.0, 1.6, -2.0, -1.4, -0.6, 0.4, -0.4]
+            description: Weights from the 8 IR readings (ir_angles_deg order) to the left wheel.
+          right:
+            type: array
+            items: {type: number, minimum: -10, maximum: 10}
+            minItems: 8
+            maxItems: 8
+            default: [-0.6, -1.4, -3.0, 1.6, 1.0, 0.4, -0.4, 0.4]
+            description: Weights from the 8 IR readings to the right wheel; the asymmetry of the two front weights settles head-on approaches (turn right).
+          escape_after_s:
+            type: number
+            minimum: 0
+            maximum: 1000
+            default: 1.0
+            description: >
+              A robot whose commanded forward speed stays below escape_speed for this long (a
+              linear network's fixed point, e.g. facing a corner or a crowd) turns on the spot by
+              an angle drawn uniformly in [pi/2, pi], either way [s]; 0 disables it. Not in the
+              paper: its controller gives no way out of such traps.
+          escape_speed:
+            type: number
+            minimum: 0
+            maximum: 1
+            default: 0.2
+            description: Forward speed, as a fraction of the top speed, below which a robot counts as stuck.
+      exploration:
+        type: object
+        additionalProperties: false
+        default: {}
+        description: >
+          Memory-based exploration (section 2.3): each robot counts its crossings of every zone
+          and, when its estimated zone changes, turns towards the least crossed neighbour zone by
+          a random angle.
+        properties:
+          enabled:
+            type: boolean
+            default: true
+            description: False leaves obstacle avoidance alone in charge of the motion (an ablation).
+          turn:
+            type: string
+            enum: [aim, side]
+            default: aim
+            description: >
+              aim: turn towards the chosen zone's centre by a uniform fraction of the angle to
+              it (an angle in [0, pi]); side: turn to the side (left or right) of the chosen zone
+              by an angle drawn uniformly in [0, pi] whatever the angle to it, the most literal
+              reading, which turns so much that learning takes ~3x longer (docs/sensor-backend.md).
+          turn_speed:
+            type: number
+            exclusiveMinimum: 0
+            maximum: 1
+            default: 1.0
+            description: Wheel speed while turning on the spot, as a fraction of the top speed.
+      global_forgetting:
+        type: string
+        enum: [none, broadcast]
+        default: broadcast
+        description: >
+          How the database forgets under global communication (the paper is silent): none, it
+          only hears discoveries; broadcast, a robot that forgets (rule 2) a zone the database
+          holds broadcasts (zone, 1, t) as it broadcasts discoveries. docs/sensor-backend.md.
   # <<pipeline sections: issue 5/6 insert `figures:`, `comparison:`, `calibration:`... here>>
   figures:
     type: object

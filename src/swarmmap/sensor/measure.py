@@ -1,0 +1,145 @@
+"""What a sensor run measured: the model's primitive probabilities and the coverage.
+
+The model (section 3.1) treats every step of ``step_s = S_s / (V_r D_r)`` seconds as a trial
+in which a worker passes over a given object with P_s, meets a given other worker with P_r,
+meets the database with P_db and is in radio range of a given broadcaster with P_c. A sensor
+run measures each as events per exposure, in the same unit, so they can replace the geometric
+ratios (``--set model.rates.p_db=...``; calibration, issue 6):
+
+- ``p_s``: onsets of a worker's centre (its ground sensor) entering a given patch, per
+  (worker, object) step;
+- ``p_r``: meetings (IR detection, :mod:`~swarmmap.sensor.kernel`) of a given pair, per pair
+  step;
+- ``p_db``: meetings with the database robot, per worker step;
+- ``p_c``: over every local broadcast, the fraction of the other workers within radio range.
+
+A rate is reported only when its exposure is non-zero (e.g. no ``p_db`` without a database in
+the arena, no ``p_c`` without a local broadcast). ``extra["rate_counts"]`` keeps each rate's
+(count, exposure) so that runs can be pooled by summing both.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from swarmmap.geometry import Arena
+from swarmmap.sensor import kernel
+
+__all__ = ["measurements", "zone_rings"]
+
+
+def zone_rings(arena: Arena) -> tuple[NDArray[np.int64], NDArray[np.float64]]:
+    """Ring of every zone and each ring's share of the arena's area.
+
+    Round arenas: the polar rings. Square arena: concentric square rings of cells (ring 0 the
+    central cells), the analogue used for its "visit frequency of each ring".
+    """
+    zones = arena.zones
+    if zones.shape == "round":
+        ring = np.repeat(np.arange(zones.rings), zones.sectors)
+    else:
+        g = zones.rings
+        idx = np.arange(g * g)
+        row, col = idx // g, idx % g
+        mid = (g - 1) / 2
+        ring = np.maximum(np.abs(row - mid), np.abs(col - mid)).astype(np.int64)
+    n_rings = int(ring.max()) + 1
+    area = np.bincount(ring, weights=zones.areas_m2, minlength=n_rings) / zones.areas_m2.sum()
+    return ring.astype(np.int64), area
+
+
+def _rate(count: float, exposure: float) -> float | None:
+    return count / exposure if exposure > 0 else None
+
+
+def measurements(
+    stats: NDArray[np.float64],
+    ring_occ: NDArray[np.float64],
+    ring_cross: NDArray[np.float64],
+    ring_area: NDArray[np.float64],
+    *,
+    n_robots: int,
+    n_objects: int,
+    step_s: float,
+    dt_s: float,
+    simulated_s: float,
+    database: bool,
+    comm: str,
+    broadcast_in_range: int,
+    broadcast_exposed: int,
+) -> tuple[dict[str, float], dict[str, Any], dict[str, int]]:
+    """(rates, extra, counted events) of a finished run from the kernel's statistics.
+
+    Exposures count the sensed cycles (the start, t = 0, included) times ``dt_s``.
+    """
+    robot_cycles = stats[kernel.ST_ROBOT_CYCLES]
+    cycles = robot_cycles / n_robots if n_robots else 0.0
+    steps = cycles * dt_s / step_s  # model steps per worker
+    pairs = n_robots * (n_robots - 1) / 2
+    counts = {
+        "p_s": (stats[kernel.ST_PATCH_ON], n_robots * n_objects * steps),
+        "p_r": (stats[kernel.ST_PAIR_ON], pairs * steps),
+        "p_db": (stats[kernel.ST_DB_ON], n_robots * steps if database else 0.0),
+        "p_c": (float(broadcast_in_range), float(broadcast_exposed) if comm == "local" else 0.0),
+    }
+    rates: dict[str, float] = {}
+    for name, (k, n) in counts.items():
+        value = _rate(k, n)
+        if value is not None:
+            rates[name] = value
+    # Fractions of time spent inside each model surface: the geometric S/A read as occupancy.
+    occupancy = {
+        "patch": _rate(stats[kernel.ST_PATCH_OCC], robot_cycles * n_objects),
+        "robot_meeting_disc": _rate(stats[kernel.ST_PAIR_OCC], stats[kernel.ST_PAIR_CYCLES]),
+        "radio_disc": _rate(stats[kernel.ST_RADIO_OCC], stats[kernel.ST_PAIR_CYCLES]),
+        "database_disc": _rate(stats[kernel.ST_DB_OCC], robot_cycles) if database else None,
+    }
+    total_occ = ring_occ.sum()
+    total_cross = ring_cross.sum()
+    n_samples = robot_cycles
+    mean_err = stats[kernel.ST_ODO_SUM] / n_samples if n_samples else 0.0
+    rms_err = math.sqrt(stats[kernel.ST_ODO_SQ] / n_samples) if n_samples else 0.0
+    extra: dict[str, Any] = {
+        "rate_counts": {k: [float(c), float(n)] for k, (c, n) in counts.items() if n > 0},
+        "occupancy": {k: v for k, v in occupancy.items() if v is not None},
+        "ring_visit_frequency": (ring_occ / total_occ).tolist() if total_occ else [],
+        "ring_crossing_share": (ring_cross / total_cross).tolist() if total_cross else [],
+        "ring_area_share": ring_area.tolist(),
+        "odometry": {
+            "mean_error_m": mean_err,
+            "rms_error_m": rms_err,
+            "max_error_m": float(stats[kernel.ST_ODO_MAX]),
+            "wrong_zone_fraction": stats[kernel.ST_ZONE_WRONG] / n_samples if n_samples else 0.0,
+        },
+        "sightings": {
+            "right_zone": int(stats[kernel.ST_SIGHT_OK]),
+            "wrong_zone": int(stats[kernel.ST_SIGHT_WRONG_ZONE]),
+            "false_ground": int(stats[kernel.ST_SIGHT_FALSE]),
+        },
+        "motion": {
+            "mean_speed_m_s": stats[kernel.ST_DIST] / (robot_cycles * dt_s)
+            if robot_cycles
+            else 0.0,
+            "turning_fraction": stats[kernel.ST_TURNING] / n_samples if n_samples else 0.0,
+            "avoiding_fraction": stats[kernel.ST_AVOIDING] / n_samples if n_samples else 0.0,
+            "zone_crossings_per_s": stats[kernel.ST_EST_CROSS] / (robot_cycles * dt_s)
+            if robot_cycles
+            else 0.0,
+            "max_robot_overlap_m": max(0.0, float(stats[kernel.ST_MAX_OVERLAP])),
+            "max_wall_overrun_m": max(0.0, float(stats[kernel.ST_MAX_WALL_OUT])),
+        },
+        "model_steps_per_robot": steps,
+        "simulated_s": simulated_s,
+    }
+    events = {
+        "exploration_turn": int(stats[kernel.ST_TURNS]),
+        "escape_turn": int(stats[kernel.ST_ESCAPES]),
+        "odometry_reset_wall": int(stats[kernel.ST_WALL_RESET]),
+        "odometry_reset_db": int(stats[kernel.ST_DB_RESET]),
+        "zone_crossing": int(stats[kernel.ST_EST_CROSS]),
+    }
+    return rates, extra, events
