@@ -1,0 +1,201 @@
+"""Slow, obviously-correct evaluations of the analytic model, for the tests and the benchmark.
+
+Every sum of section 3 is formed literally: one Python loop per summation index of the paper
+(the innermost sum as a numpy sum over an explicit index array), so the cost is O(H^2) where
+``swarmmap.analytic`` is O(H). Nothing here is imported by the package.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+
+import numpy as np
+
+
+def not_emit(t1: int, p_s: float, p_r: float, n_objects: int) -> float:
+    """P_Not-emit(t1) exactly as printed, pure Python; the empty-weight ratio at t1 = 1 is 0."""
+    q, u = 1.0 - p_s, 1.0 - p_r
+    num = sum((1 - q**to) * (1 - u ** (t1 - to)) for to in range(1, t1 + 1))
+    den = sum(1 - q ** (t1 - to) for to in range(1, t1 + 1))
+    ratio = num / den if den > 0 else 0.0
+    return q**t1 * (1 - ratio / (2 * n_objects))
+
+
+def printed_learn(
+    horizon: int,
+    p_s: float,
+    p_r: float,
+    p_c: float,
+    n_robots: int,
+    n_objects: int,
+    exponent: str = "as_printed",
+    power: int | None = None,
+) -> np.ndarray:
+    """P_learn-object(N_s, t1) for t1 = 1..horizon, every block literally (O(horizon^2))."""
+    q, u = 1.0 - p_s, 1.0 - p_r
+    k = n_objects * n_robots - 1 if exponent == "as_printed" else n_objects - 1
+    power = n_objects if power is None else power
+    out = np.empty(horizon)
+    for t1 in range(1, horizon + 1):
+        to = np.arange(1, t1 + 1, dtype=float)
+        num = np.sum((1 - q**to) * (1 - u ** (t1 - to)))
+        den = np.sum(1 - q ** (t1 - to))
+        ratio = num / den if den > 0 else 0.0
+        p_not_emit = q**t1 * (1 - ratio / (2 * n_objects))
+        p_hear = p_c * (1 - p_not_emit)
+        p_interf = (1 - p_hear) ** k
+        p_h = p_hear * p_interf
+        p_not = (1 - p_s) * (1 - p_h) ** (n_robots - 1)
+        out[t1 - 1] = (1 - p_not**t1) ** power
+    return out
+
+
+def eq1_success(learn: np.ndarray, p_db: float, n_robots: int, normalised: bool) -> np.ndarray:
+    """P_success(T), T = 0..H, from equation (1) summed literally over t1 for every T."""
+    h = len(learn)
+    if normalised:
+        w = learn
+    else:
+        cdf = np.maximum.accumulate(learn)
+        w = np.diff(cdf, prepend=0.0)
+    out = np.zeros(h + 1)
+    for T in range(1, h + 1):
+        t1 = np.arange(1, T + 1)
+        see = 1 - (1 - p_db) ** (T - t1)
+        num = np.sum(w[:T] * see)
+        p_l = num / np.sum(w[:T]) if normalised else num
+        out[T] = 1 - (1 - p_l) ** n_robots
+    return out
+
+
+def consistent_local_survival(
+    horizon: int, p_s: float, p_db: float, h: float, n_robots: int, n_objects: int
+) -> np.ndarray:
+    """1 - P_success(T), T = 0..horizon-1, of the consistent local model: the backward birth
+    chain stepped one step at a time, every matrix entry from math.comb."""
+    n = n_robots
+    q, d = 1 - p_s, 1 - p_db
+    phi = [q**a * (q + p_s * (1 - h) ** a) ** (n - a) for a in range(n + 1)]
+    bm = np.zeros((n + 1, n + 1))
+    for a in range(n + 1):
+        for b in range(a, n + 1):
+            bm[a, b] = math.comb(n - a, b - a) * p_db ** (b - a) * d ** (n - b)
+    moments = np.ones((n_objects, horizon))
+    for m in range(1, n_objects + 1):
+        x = np.zeros(n + 1)
+        x[0] = 1.0
+        for T in range(2, horizon):
+            x = (x @ bm) * np.array(phi) ** m
+            moments[m - 1, T] = x.sum()
+    out = np.zeros(horizon)
+    for T in range(horizon):
+        out[T] = sum(
+            math.comb(n_objects, m) * (-1) ** (m + 1) * moments[m - 1, T]
+            for m in range(1, n_objects + 1)
+        )
+    return out
+
+
+def consistent_brute_force(
+    T: int, p_s: float, p_db: float, h: float, n_robots: int, n_objects: int
+) -> float:
+    """P_success(T) of the consistent local model by enumerating every robot's last database
+    meeting L_i in {0, 1, ..., T} (the definition, not the chain): small N_r and T only."""
+    q, d = 1 - p_s, 1 - p_db
+
+    def p_last(L: int) -> float:
+        return d**T if L == 0 else p_db * d ** (T - L)
+
+    total = 0.0
+    for lasts in itertools.product(range(T + 1), repeat=n_robots):
+        weight = math.prod(p_last(L) for L in lasts)
+        g = 1.0
+        for t in range(1, T):
+            a = sum(1 for L in lasts if t < L)
+            g *= q**a * (q + p_s * (1 - h) ** a) ** (n_robots - a)
+        total += weight * (1 - g) ** n_objects
+    return total
+
+
+def global_chain_success(horizon: int, p_s: float, n_robots: int, n_objects: int) -> np.ndarray:
+    """P_success(T) of the consistent global chain, stepped literally (k missing locations)."""
+    q = 1 - p_s
+    lone = n_robots * q ** (n_objects * (n_robots - 1))
+    x = np.zeros(n_objects + 1)
+    x[n_objects] = 1.0
+    out = np.zeros(horizon)
+    for T in range(horizon):
+        out[T] = x[0]
+        new = np.zeros_like(x)
+        for k in range(n_objects + 1):
+            moved = 0.0
+            for r in range(1, k + 1):
+                pr = lone * math.comb(k, r) * p_s**r * q ** (k - r)
+                new[k - r] += x[k] * pr
+                moved += pr
+            new[k] += x[k] * (1 - moved)
+        x = new
+    return out
+
+
+def mc_local(
+    p_s: float,
+    p_r: float,
+    p_db: float,
+    p_c: float,
+    n_robots: int,
+    n_objects: int,
+    replicas: int,
+    rng: np.random.Generator,
+    gossip: bool = False,
+    max_steps: int = 100_000,
+) -> np.ndarray:
+    """Learning times [steps] of the idealised local process, simulated step by step.
+
+    Per step: database meetings first (a robot delivers what it knew before the step), then
+    sightings, each broadcast to robots in range (P_c per pair) and lost to a listener that is
+    broadcasting itself or hears two broadcasters; with ``gossip``, robot pairs that meet (P_r)
+    each pass one location chosen uniformly among those they know.
+    """
+    know = np.zeros((replicas, n_robots, n_objects), bool)
+    db = np.zeros((replicas, n_objects), bool)
+    done = np.full(replicas, -1)
+    alive = np.arange(replicas)
+    iu, ku = np.triu_indices(n_robots, 1)
+    idx = np.arange(n_robots)
+    t = 0
+    while alive.size and t < max_steps:
+        t += 1
+        k, d, n = know[alive], db[alive], alive.size
+        meet_db = rng.random((n, n_robots)) < p_db
+        for i in range(n_robots):
+            mi = meet_db[:, i]
+            d[mi] |= k[mi, i]
+            k[mi, i] |= d[mi]
+        see = rng.random((n, n_robots, n_objects)) < p_s
+        heard = np.zeros_like(see)
+        if n_robots > 1:
+            emit = see.any(2)
+            in_range = rng.random((n, n_robots, n_robots)) < p_c
+            in_range[:, idx, idx] = False
+            em_in = in_range & emit[:, None, :]
+            ok = (em_in.sum(2) == 1) & ~emit
+            recv = em_in & ok[:, :, None]
+            heard = np.einsum("nle,nej->nlj", recv.astype(np.int8), see.astype(np.int8)) > 0
+        k |= see | heard
+        if gossip and n_robots > 1:
+            meet = rng.random((n, iu.size)) < p_r
+            rr, pp = np.nonzero(meet)
+            if rr.size:
+                a, b = iu[pp], ku[pp]
+                for src, dst in ((a, b), (b, a)):
+                    kk = k[rr, src]
+                    pick = (rng.random(kk.shape) * kk).argmax(1)
+                    has = kk.any(1)
+                    k[rr[has], dst[has], pick[has]] = True
+        know[alive], db[alive] = k, d
+        fin = d.all(1)
+        done[alive[fin]] = t
+        alive = alive[~fin]
+    return done

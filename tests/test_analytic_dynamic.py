@@ -1,0 +1,155 @@
+"""The dynamic extension (docs/model.md): step-function integrals, the closed-form run means
+against brute-force averages of the series, forgetting delays by hand, the phases of a run."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from swarmmap.analytic import dynamic_model, learning_time, object_learning_cdf
+from swarmmap.analytic.dynamic import (
+    DynamicModel,
+    StepFunction,
+    forgetting_survival,
+    relocations,
+)
+from swarmmap.config import load_config
+from swarmmap.environment import Objects
+from swarmmap.geometry import Primitives, arena_from_config, constants_from_config, primitives
+
+
+@pytest.fixture(scope="module")
+def cfg():
+    return load_config()
+
+
+def setup(cfg, name):
+    arena = arena_from_config(name, cfg)
+    return arena, primitives(arena, constants_from_config(cfg))
+
+
+def test_step_function_integrals():
+    g = StepFunction(np.array([0.0, 0.5, 0.75, 1.0]), 2.0, 1.0)
+    x = np.array([0.0, 1.0, 3.0, 7.9, 8.0, 12.5])
+    fine = np.linspace(0, 12.5, 1_250_001)
+    vals = g(fine)
+    cum = np.concatenate([[0.0], np.cumsum((vals[1:] + vals[:-1]) / 2 * np.diff(fine))])
+    np.testing.assert_allclose(g.integral(x), np.interp(x, fine, cum), atol=1e-5)
+    cum2 = np.concatenate([[0.0], np.cumsum((cum[1:] + cum[:-1]) / 2 * np.diff(fine))])
+    np.testing.assert_allclose(g.double_integral(x), np.interp(x, fine, cum2), atol=1e-4)
+    # by hand: I(3) = 2*0 + 1*0.5; II(8) = int of the piecewise-linear I over [0, 8]
+    assert g.integral(3.0) == pytest.approx(0.5)
+    assert g.double_integral(8.0) == pytest.approx(0 + (0 + 1) + (1 + 2.5) + (2.5 + 4.5))
+
+
+def test_relocations_match_the_environment(cfg):
+    arena = arena_from_config("small", cfg)
+    obj = Objects(arena, 4, 30.0, np.random.default_rng(5))
+    expected = sorted(obj.relocation_times(400.0))
+    got = sorted(
+        (float(t), i) for i, p in enumerate(obj.phase_s) for t in relocations(p, 30.0, 400.0)
+    )
+    assert [i for _, i in got] == [i for _, i in expected]
+    np.testing.assert_allclose([t for t, _ in got], [t for t, _ in expected], rtol=1e-12)
+
+
+def test_no_forgetting_counts_every_move():
+    """F = 1 (learned at once), R = 1 (never forgotten): incorrect = the number of moves so
+    far; averaged over the phases and a run of 10 P it is 5 per object."""
+    dm = DynamicModel(1.0, 10.0, 3, np.ones(20), np.ones(2), never_forgets=True)
+    c, i = dm.mean_counts(100.0)
+    assert c == pytest.approx(3.0)
+    assert i == pytest.approx(15.0, rel=1e-12)
+    assert dm.mean_counts()[1] == math.inf
+
+
+@pytest.mark.parametrize(
+    ("name", "comm", "n_robots", "period", "variant"),
+    [
+        ("small", "local", 3, 40.0, "consistent"),
+        ("big", "local", 5, 28.0, "as_printed"),
+        ("square", "global", 2, 50.0, "consistent"),
+    ],
+)
+def test_run_means_equal_phase_averaged_series(cfg, name, comm, n_robots, period, variant):
+    arena, pr = setup(cfg, name)
+    dm = dynamic_model(pr, arena, comm, n_robots, arena.n_objects, period, variant)
+    duration = 4.5 * period
+    c, i = dm.mean_counts(duration)
+    # brute force: midpoint rule over 400 phases, series on a fine time grid, trapezoid in time
+    phases = (np.arange(400) + 0.5) / 400 * period
+    times = np.linspace(0.0, duration, 4001)
+    cs, is_ = np.zeros_like(times), np.zeros_like(times)
+    for p in phases:
+        a, b = dm.series([p], times)
+        cs += a
+        is_ += b
+    cs, is_ = cs / len(phases), is_ / len(phases)
+    n = arena.n_objects
+    assert c == pytest.approx(n * np.trapezoid(cs, times) / duration, rel=2e-3)
+    assert i == pytest.approx(n * np.trapezoid(is_, times) / duration, rel=2e-3)
+    # and given the phases, run_means is the exact time mean of the series
+    ph = list(phases[::57][:n])
+    a, b = dm.series(ph, times)
+    rc, ri = dm.run_means(ph, duration)
+    assert rc == pytest.approx(np.trapezoid(a, times) / duration, rel=2e-3)
+    assert ri == pytest.approx(np.trapezoid(b, times) / duration, rel=2e-3)
+
+
+def test_stationary_is_the_long_run_limit(cfg):
+    arena, pr = setup(cfg, "small")
+    dm = dynamic_model(pr, arena, "local", 5, 4, 40.0, "consistent")
+    stat = dm.mean_counts()
+    long = dm.mean_counts(40.0 * 5000)
+    np.testing.assert_allclose(long, stat, rtol=1e-3)
+    # Little's law by hand: N_s F(P) (mean forgetting delay) / P
+    assert stat[1] == pytest.approx(4 * float(dm.F(40.0)) * dm.mean_forgetting_delay_s() / 40.0)
+
+
+def test_forgetting_delay_by_hand():
+    """One robot, one zone size: the database forgets at C + G steps, C the first crossing
+    (Geometric(a_z)) and G the wait for the next database meeting (Geometric(P_db)), so
+    sum_T R(T) = 1/a_z + 1/P_db; globally R is geometric with rate N_r a_z (1-P_s)^(N_s(N_r-1))."""
+    pr = Primitives(p_s=0.01, p_r=0.04, p_db=0.05, p_c=0.3, step_s=1.0)
+    r = forgetting_survival(pr, "local", 1, 4, [0.02, 0.02], 5000)
+    assert r[0] == 1.0
+    assert np.all(np.diff(r) <= 0)
+    assert r.sum() == pytest.approx(1 / 0.02 + 1 / 0.05, rel=1e-9)
+    g = forgetting_survival(pr, "global", 3, 4, [0.02], 5000, "broadcast")
+    rate = 3 * 0.02 * 0.99 ** (4 * 2)
+    assert g.sum() == pytest.approx(1 / rate, rel=1e-9)
+    assert np.all(forgetting_survival(pr, "global", 3, 4, [0.02], 50, "never") == 1.0)
+
+
+def test_single_object_cdf_as_printed_is_equation_1_with_one_object(cfg):
+    _, pr = setup(cfg, "small")
+    f = object_learning_cdf(pr, "local", 3, 1, "as_printed", 400)
+    lt = learning_time(pr, "local", 3, 1, "as_printed")
+    np.testing.assert_allclose(f, lt.p_success[:400], rtol=1e-12, atol=1e-15)
+
+
+def test_series_starts_empty_and_stays_in_range(cfg):
+    arena, pr = setup(cfg, "big")
+    dm = dynamic_model(pr, arena, "local", 10, 10, 140.0, "consistent")
+    phases = Objects(arena, 10, 140.0, np.random.default_rng(1)).phase_s
+    times = np.arange(0, 1401.0)
+    c, i = dm.series(phases, times)
+    assert c[0] == 0.0
+    assert i[0] == 0.0
+    assert np.all((c >= 0) & (c <= 10))
+    assert np.all(i >= 0)
+    # more forgetting is needed the more objects moved: incorrect rises after the first moves
+    assert i[times > max(phases) + 5].mean() > 0.1
+
+
+def test_longer_periods_mean_more_correct(cfg):
+    """Figure 5's trend: the correct share rises and the incorrect share falls with P."""
+    arena, pr = setup(cfg, "small")
+    counts = [
+        dynamic_model(pr, arena, "local", 5, 4, p, "consistent").mean_counts() for p in (8, 40, 120)
+    ]
+    correct, incorrect = zip(*counts, strict=True)
+    assert correct[0] < correct[1] < correct[2] < 4
+    assert incorrect[0] > incorrect[1] > incorrect[2] > 0
