@@ -16,7 +16,7 @@ from typing import Final
 
 import numpy as np
 
-__all__ = ["SEEN", "STALE", "Memory", "threshold"]
+__all__ = ["SEEN", "STALE", "ArrayMemory", "Memory", "threshold"]
 
 SEEN: Final = 99.0
 """Weight set by rule 1, learning by seeing."""
@@ -141,3 +141,107 @@ class Memory:
             np.asarray(self.w).reshape(rings, sectors),
             np.asarray(self.tau).reshape(rings, sectors),
         )
+
+
+class ArrayMemory(Memory):
+    """The same memory on numpy arrays, with vectorised whole-matrix operations.
+
+    The per-entry rules (:meth:`see`, :meth:`forget`, :meth:`hear`) are :class:`Memory`'s own;
+    the whole-matrix ones (merge, copy, threshold, known, score) are vectorised with the same
+    results, entry for entry (tests/test_events_memory.py checks them against :class:`Memory`).
+    The event backend merges whole matrices at every database meeting, where numpy is ~10x
+    faster than a Python loop; a lone entry costs ~0.05 us against ~0.02 us in a list.
+
+    Parameters
+    ----------
+    n_zones
+        Number of zones.
+    perfect
+        Perfect learning, the probabilistic model's assumption (section 4.1: "when a robot sees
+        the object, it learns its location"): rule 3 takes a newer told entry as told,
+        w = w', instead of averaging. The event backend's ideal mode uses it; the default
+        (False) is rule 3 as section 2.3 prints it.
+    """
+
+    __slots__ = ("perfect",)
+
+    def __init__(self, n_zones: int, perfect: bool = False) -> None:
+        self.w = np.zeros(n_zones)  # type: ignore[assignment]
+        self.tau = np.zeros(n_zones)  # type: ignore[assignment]
+        self.perfect = perfect
+
+    def hear(self, zone: int, w_told: float, tau_told: float) -> bool:
+        """Rule 3 (or its perfect-learning variant, w = w'); returns whether the entry changed."""
+        if not self.perfect:
+            return super().hear(zone, w_told, tau_told)
+        if tau_told > self.tau[zone]:
+            self.w[zone] = w_told
+            self.tau[zone] = tau_told
+            return True
+        return False
+
+    def merge(self, other: Memory) -> bool:
+        """Rule 3 entry by entry, vectorised (see :meth:`Memory.merge`)."""
+        w_o = np.asarray(other.w, dtype=float)
+        tau_o = np.asarray(other.tau, dtype=float)
+        newer = tau_o > self.tau
+        if not newer.any():
+            return False
+        w = np.asarray(self.w)
+        w[newer] = w_o[newer] if self.perfect else (w[newer] + w_o[newer]) / 2.0
+        np.copyto(self.tau, tau_o, where=newer)
+        return True
+
+    def copy_from(self, other: Memory) -> None:
+        np.copyto(self.w, np.asarray(other.w, dtype=float))
+        np.copyto(self.tau, np.asarray(other.tau, dtype=float))
+
+    def forget_where(self, crossed: np.ndarray, t: np.ndarray | float) -> int:
+        """Rule 2 at every zone of the boolean mask ``crossed`` (at times ``t``), vectorised.
+
+        Applies only where w > 0, like :meth:`forget`; returns how many weights changed
+        (entries that were not already STALE).
+        """
+        w = np.asarray(self.w)
+        hit = crossed & (w > 0.0)
+        changed = int(np.count_nonzero(hit & (w != STALE)))
+        w[hit] = STALE
+        np.copyto(self.tau, t, where=hit)
+        return changed
+
+    def known_entries(self) -> list[int]:
+        return np.flatnonzero(np.asarray(self.w) > 0.0).tolist()
+
+    def random_entry(self, rng: np.random.Generator) -> tuple[int, float, float] | None:
+        known = self.known_entries()
+        if not known:
+            return None
+        z = known[int(rng.integers(len(known)))]
+        return z, float(self.w[z]), float(self.tau[z])
+
+    def threshold(self) -> float | None:
+        w = np.asarray(self.w)
+        positive = w[w > 0.0]
+        if positive.size == 0:
+            return None
+        hi, lo = float(positive.max()), float(positive.min())
+        return ((hi - lo) / 2.0 + float(positive.sum()) / positive.size) / 2.0
+
+    def _known_mask(self) -> np.ndarray | None:
+        h = self.threshold()
+        if h is None:
+            return None
+        return np.asarray(self.w) > max(h, STALE)
+
+    def known(self) -> set[int]:
+        mask = self._known_mask()
+        return set() if mask is None else set(np.flatnonzero(mask).tolist())
+
+    def score(self, object_zones: Sequence[int]) -> tuple[int, int]:
+        mask = self._known_mask()
+        if mask is None:
+            return 0, 0
+        n_known = int(np.count_nonzero(mask))
+        occupied = sorted(set(object_zones))
+        correct = int(np.count_nonzero(mask[occupied])) if occupied else 0
+        return correct, n_known - correct

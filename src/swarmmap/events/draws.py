@@ -1,0 +1,116 @@
+"""Random draws in blocks, for the event backend's hot paths (shared/notes: simpy costs).
+
+One numpy scalar draw costs ~0.3 us, a list pop ~0.03 us: every source here draws a block
+with one numpy call and hands its values out one at a time. Blocks start small (a short run
+draws little) and double up to 4096. The values are those numpy draws, in order reversed
+within a block; an i.i.d. sequence stays i.i.d., and the same generator gives the same values.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numpy.typing import NDArray
+
+__all__ = ["NEVER", "Exponential", "ExponentialRows", "Geometric", "Uniform", "inverse_rate"]
+
+NEVER = 2**62
+"""A waiting time, in steps, that never comes (the event's probability is 0)."""
+
+_FIRST, _LAST = 16, 4096
+
+
+def inverse_rate(p: float) -> float:
+    """1 / -log(1 - p): with E standard exponential, 1 + floor(E / -log(1 - p)) ~ Geometric(p).
+
+    P(floor(E/lam) >= k) = P(E >= k lam) = exp(-k lam) = (1 - p)^k with lam = -log(1 - p).
+    p = 0 gives a huge finite value (the event never comes), p = 1 gives 0 (every step).
+    """
+    if p <= 0.0:
+        return 1e300
+    if p >= 1.0:
+        return 0.0
+    return -1.0 / math.log1p(-p)
+
+
+class Geometric:
+    """Waiting times in steps (>= 1) of an event of probability ``p`` per step.
+
+    Drawn with ``Generator.geometric`` in blocks; ``p = 0`` gives :data:`NEVER`.
+    """
+
+    __slots__ = ("_buf", "_rng", "_size", "p")
+
+    def __init__(self, rng: np.random.Generator, p: float) -> None:
+        if not 0.0 <= p <= 1.0:
+            raise ValueError(f"probability {p!r} outside [0, 1]")
+        self._rng = rng
+        self.p = p
+        self._size = _FIRST
+        self._buf: list[int] = []
+
+    def __call__(self) -> int:
+        try:
+            return self._buf.pop()
+        except IndexError:
+            if self.p == 0.0:
+                return NEVER
+            self._buf = self._rng.geometric(self.p, self._size).tolist()
+            self._size = min(2 * self._size, _LAST)
+            return self._buf.pop()
+
+
+class Uniform:
+    """Uniform variates in [0, 1), drawn in blocks."""
+
+    __slots__ = ("_buf", "_rng", "_size")
+
+    def __init__(self, rng: np.random.Generator) -> None:
+        self._rng = rng
+        self._size = _FIRST
+        self._buf: list[float] = []
+
+    def __call__(self) -> float:
+        try:
+            return self._buf.pop()
+        except IndexError:
+            self._buf = self._rng.random(self._size).tolist()
+            self._size = min(2 * self._size, _LAST)
+            return self._buf.pop()
+
+
+class Exponential(Uniform):
+    """Standard exponential variates, drawn in blocks."""
+
+    __slots__ = ()
+
+    def __call__(self) -> float:
+        try:
+            return self._buf.pop()
+        except IndexError:
+            self._buf = self._rng.standard_exponential(self._size).tolist()
+            self._size = min(2 * self._size, _LAST)
+            return self._buf.pop()
+
+
+class ExponentialRows:
+    """Rows of ``width`` standard exponential variates, drawn as blocks of rows."""
+
+    __slots__ = ("_block", "_next", "_rng", "_rows", "width")
+
+    def __init__(self, rng: np.random.Generator, width: int) -> None:
+        self._rng = rng
+        self.width = width
+        self._rows = 4
+        self._block: NDArray[np.float64] = np.empty((0, width))
+        self._next = 0
+
+    def __call__(self) -> NDArray[np.float64]:
+        if self._next == self._block.shape[0]:
+            self._block = self._rng.standard_exponential((self._rows, self.width))
+            self._rows = min(2 * self._rows, 256)
+            self._next = 0
+        row = self._block[self._next]
+        self._next += 1
+        return row

@@ -1,0 +1,626 @@
+"""One run of the event backend: robots, memories and radio on a simpy clock (issue 3).
+
+Time is discrete, in model steps of ``step_s`` seconds (section 3.1). Every event is a simpy
+timeout at ``k + phase``, step k plus a fixed fraction that orders the kinds of events within
+a step, so that everything falling in one step is resolved together and in a fixed order:
+
+=====  ===========  ==============================================================
+phase  kind         what happens in step k
+=====  ===========  ==============================================================
+0/8    relocation   objects move (their times, in seconds, fall in step k)
+1/8    sighting     a robot passes over a patch: rule 1, and it broadcasts (z, 99, k)
+2/8    crossing     a crossing without detection: rule 2
+3/8    radio        the step's broadcasts are heard, or lost to interference
+4/8    meeting      two robots exchange one entry each (local communication)
+5/8    database     a robot and the database exchange matrices (local communication)
+=====  ===========  ==============================================================
+
+Waiting times are geometric (numpy ``Generator.geometric``), one chain of timeouts per
+independent process: per robot and object (sightings), per pair of robots, per robot
+(database). Crossings without detection are mostly not scheduled at all: their only effect is
+rule 2, which matters only when someone reads the entry, so they are drawn lazily when it is
+read (docs/event-backend.md explains why the distribution of every output is unchanged).
+``event.plain`` schedules every crossing instead: the slow reference the tests compare with.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Iterator
+
+import numpy as np
+import simpy
+from simpy.core import StopSimulation
+from simpy.events import URGENT, Event, Timeout
+
+from swarmmap.environment import Objects
+from swarmmap.events.draws import (
+    NEVER,
+    Exponential,
+    ExponentialRows,
+    Geometric,
+    Uniform,
+    inverse_rate,
+)
+from swarmmap.events.radio import resolve_global, resolve_local
+from swarmmap.events.zones import event_options, zone_rates
+from swarmmap.memory import SEEN, STALE, ArrayMemory
+from swarmmap.scenario import Scenario, Streams
+from swarmmap.trace import DatabaseTrace, Outcome
+
+__all__ = [
+    "CROSSING",
+    "DATABASE",
+    "EVENT_TYPES",
+    "MEETING",
+    "RADIO",
+    "RELOCATION",
+    "SIGHTING",
+    "Simulation",
+    "accounted",
+]
+
+RELOCATION, SIGHTING, CROSSING, RADIO, MEETING, DATABASE = 0.0, 0.125, 0.25, 0.375, 0.5, 0.625
+_END = 0.0625
+"""Phase at which a run of K steps stops: after step K + 1's relocations, before anything else."""
+
+EVENT_TYPES = (
+    "crossing",
+    "sighting",
+    "forgetting",
+    "robot_meeting",
+    "db_meeting",
+    "broadcast",
+    "broadcast_lost",
+    "hearing",
+    "relocation",
+)
+"""The event counts of a run (docs/event-backend.md defines each)."""
+
+
+def accounted(step: int, phase: float) -> int:
+    """The last step whose crossings have happened at ``step + phase``."""
+    return step if phase >= CROSSING else step - 1
+
+
+class Simulation:
+    """The state and event handlers of one run; :meth:`run` simulates it.
+
+    The handlers (:meth:`sight`, :meth:`meet`, :meth:`visit_database`, :meth:`relocate`,
+    :meth:`resolve_radio`, :meth:`settle`) take the step they happen in, so that tests can
+    call them on constructed memories.
+
+    Attributes
+    ----------
+    workers, database
+        The memories (:class:`~swarmmap.memory.ArrayMemory`), times in steps.
+    objects
+        The objects and their relocation clock.
+    trace
+        The database's (correct, incorrect) counts at their change points [s].
+    """
+
+    def __init__(self, scenario: Scenario, streams: Streams) -> None:
+        opts = event_options(scenario.options)
+        arena = scenario.arena
+        weights = (opts["ring_weights"] or {}).get(arena.name)
+        self.scenario = scenario
+        self.rates = rates = zone_rates(scenario, weights)
+        self.plain = bool(opts["plain"])
+        self.ideal = bool(scenario.ideal)
+        self.local = scenario.comm == "local"
+        self.forget_broadcast = not self.local and opts["global_forgetting"] == "broadcast"
+        prim = scenario.primitives
+        self.step_s = prim.step_s
+        self.p_c = prim.p_c
+        self.n_robots = n = scenario.n_robots
+        self.n_zones = nz = arena.zones.n_zones
+        self.objects = Objects(arena, scenario.n_objects, scenario.period_s, streams.environment)
+        self.n_objects = self.objects.n_objects
+        self.obj_at = [-1] * nz
+        for i, z in enumerate(self.objects.zones):
+            self.obj_at[z] = i
+        self.database = ArrayMemory(nz, perfect=self.ideal)
+        self.workers = [ArrayMemory(nz, perfect=self.ideal) for _ in range(n)]
+        # Zones with w > 0 of each worker and of the database, for the meetings' random entry.
+        self.known: list[list[int]] = [[] for _ in range(n)]
+        self.db_known: list[int] = []
+        self.trace = DatabaseTrace(self.n_objects)
+        self.env = simpy.Environment()
+        self.stop_when_learned = scenario.duration_s is None
+        self.steps = 0
+
+        self._streams = streams
+        self._geometric: dict[tuple[str, float], Geometric] = {}
+        self._u_radio = Uniform(streams.radio)
+        self._u_sense = Uniform(streams.sensing)
+        self._exp = Exponential(streams.motion)
+        self._exp_rows = ExponentialRows(streams.motion, nz)
+        self._ring = rates.ring.tolist()
+        self._see = rates.see.tolist()
+        self._sight_p = rates.sight.tolist()
+
+        # Lazy crossings without detection: robot r's crossings of zone z up to step
+        # base[r][z] have been applied; base = NEVER for a zone whose crossings are scheduled.
+        self._base = np.zeros((n, nz), dtype=np.int64)
+        self._base_rows = list(self._base)
+        self._objmask = np.zeros(nz, dtype=bool)
+        self._objmask[self.objects.zones] = True
+        self._lazy_p = [0.0] * nz
+        self._inv = np.zeros(nz)
+        self._inv_list = [0.0] * nz
+        for z in range(nz):
+            self._set_lazy_rate(z)
+        # Crossings drawn lazily: per zone, intervals with a crossing (ones) and the steps
+        # before their last crossing (trials, each a crossing with the zone's probability);
+        # scalar path in lists, vectorised path in arrays, both flushed into (kind, ring)
+        # totals when the zone's kind (free or occupied) changes.
+        self._ones_l = [0] * nz
+        self._trials_l = [0] * nz
+        self._ones_a = np.zeros(nz)
+        self._trials_a = np.zeros(nz)
+        self._ones_b = [[0] * rates.n_rings for _ in range(2)]
+        self._trials_b = [[0] * rates.n_rings for _ in range(2)]
+        # Explicitly scheduled crossings (global communication, broadcast forgetting).
+        self._active = [False] * (n * nz)
+        self._cgen = [0] * (n * nz)
+        self._sgen = [0] * (n * self.n_objects)
+        self._pending: dict[int, list[tuple[int, float, float]]] = {}
+        self._relocations: Iterator[tuple[float, int]] = iter(())
+        self._stopping = False
+        self._stop_step = 0
+
+        self.n_cross_ring = [0] * rates.n_rings
+        self.n_sighting = 0
+        self.n_forgetting = 0
+        self.n_meeting = 0
+        self.n_db = 0
+        self.n_broadcast = 0
+        self.n_lost = 0
+        self.n_hearing = 0
+        self.n_relocation = 0
+        self.n_sending = 0
+        self.n_in_range = 0
+
+    # ------------------------------------------------------------------ helpers
+
+    def _geo(self, stream: str, p: float) -> Geometric:
+        key = (stream, p)
+        src = self._geometric.get(key)
+        if src is None:
+            src = self._geometric[key] = Geometric(getattr(self._streams, stream), p)
+        return src
+
+    def _set_lazy_rate(self, z: int) -> None:
+        occupied = self.obj_at[z] >= 0
+        p = float(self.rates.miss[z] if occupied else self.rates.cross[z])
+        self._lazy_p[z] = p
+        inv = inverse_rate(p)
+        self._inv[z] = inv
+        self._inv_list[z] = inv
+
+    def _flush_zone(self, z: int) -> None:
+        kind = 1 if self.obj_at[z] >= 0 else 0
+        j = self._ring[z]
+        self._ones_b[kind][j] += self._ones_l[z] + int(self._ones_a[z])
+        self._trials_b[kind][j] += self._trials_l[z] + int(self._trials_a[z])
+        self._ones_l[z] = self._trials_l[z] = 0
+        self._ones_a[z] = self._trials_a[z] = 0.0
+
+    def _timer(self, t: float, callback, value) -> None:  # type: ignore[no-untyped-def]
+        Timeout(self.env, t - self.env._now, value).callbacks.append(callback)
+
+    # ------------------------------------------------------------ lazy crossings
+
+    def settle(self, r: int, z: int, acc: int) -> None:
+        """Apply robot r's crossings of zone z without detection up to step ``acc``.
+
+        Steps base+1..acc each held one with probability p (the zone's lazy rate), independently;
+        looking back from ``acc``, the last one is G - 1 steps before it, G ~ Geometric(p),
+        if G <= acc - base. Only the last matters: rule 2 sets w = 1 and tau = t whatever w was
+        (if w > 0). The crossings before it are counted at the end (binomially).
+        """
+        row = self._base_rows[r]
+        span = acc - int(row[z])
+        if span <= 0:
+            return
+        x = self._exp() * self._inv_list[z]
+        if x < span:
+            back = int(x)
+            if not (self.ideal and self.obj_at[z] >= 0):
+                mem = self.workers[r]
+                w = mem.w[z]
+                if w > 0.0 and w != STALE:
+                    self.n_forgetting += 1
+                mem.forget(z, acc - back)
+            self._ones_l[z] += 1
+            self._trials_l[z] += span - 1 - back
+        row[z] = acc
+
+    def settle_all(self, r: int, acc: int) -> None:
+        """:meth:`settle` for every lazy zone of robot r at once (vectorised)."""
+        base = self._base_rows[r]
+        span = acc - base
+        x = self._exp_rows() * self._inv
+        crossed = x < span
+        if crossed.any():
+            back = np.floor(x)
+            hit = crossed & ~self._objmask if self.ideal else crossed
+            self.n_forgetting += self.workers[r].forget_where(hit, acc - back)
+            self._ones_a += crossed
+            self._trials_a += np.where(crossed, span - 1 - back, 0.0)
+        np.maximum(base, acc, out=base)
+
+    def _update_active(self, r: int, z: int, step: int, phase: float) -> None:
+        """Global communication with broadcast forgetting: schedule the crossings of a zone
+        whose forgetting would be broadcast (w > 1, and not an occupied zone in the ideal
+        mode), and draw the others lazily."""
+        idx = r * self.n_zones + z
+        want = self.workers[r].w[z] > STALE and not (self.ideal and self.obj_at[z] >= 0)
+        if want == self._active[idx]:
+            return
+        acc = accounted(step, phase)
+        if want:
+            self.settle(r, z, acc)
+            self._active[idx] = True
+            self._base_rows[r][z] = NEVER
+            self._schedule_crossing(r, z, acc + 1)
+        else:
+            self._active[idx] = False
+            self._cgen[idx] += 1
+            self._base_rows[r][z] = acc
+
+    def _schedule_crossing(self, r: int, z: int, first_step: int) -> None:
+        idx = r * self.n_zones + z
+        g = self._geo("motion", self._lazy_p[z])()
+        self._timer(first_step + g - 1 + CROSSING, self._on_crossing, (r, z, self._cgen[idx]))
+
+    # ------------------------------------------------------------------ handlers
+
+    def sight(self, r: int, z: int, step: int) -> None:
+        """Robot r passes over the patch in zone z: rule 1, and a broadcast (z, 99, step)."""
+        mem = self.workers[r]
+        if self.local and mem.w[z] == 0.0:
+            self.known[r].append(z)
+        mem.see(z, float(step))
+        self.n_sighting += 1
+        self._broadcast(r, z, SEEN, float(step), step)
+        if self.forget_broadcast and not self.plain:
+            self._update_active(r, z, step, SIGHTING)
+
+    def hear(self, r: int, z: int, w: float, tau: float, step: int, phase: float) -> None:
+        """Robot r is told (z, w, tau): rule 3 (the caller has settled the entry)."""
+        mem = self.workers[r]
+        if self.local and mem.w[z] == 0.0:
+            self.known[r].append(z)  # tau >= 1 > 0 = mem.tau[z]: the entry will change
+        mem.hear(z, w, tau)
+        if self.forget_broadcast and not self.plain:
+            self._update_active(r, z, step, phase)
+
+    def _broadcast(self, r: int, z: int, w: float, tau: float, step: int) -> None:
+        self.n_broadcast += 1
+        if not self._pending:
+            self._timer(step + RADIO, self._on_radio, step)
+        self._pending.setdefault(r, []).append((z, w, tau))
+
+    def resolve_radio(self, step: int) -> None:
+        """Deliver the step's broadcasts, or lose them to interference (:mod:`.radio`)."""
+        pending, self._pending = self._pending, {}
+        senders = list(pending)
+        n = self.n_robots
+        if self.local:
+            rec = resolve_local(senders, n, self._u_radio, self.p_c)
+            self.n_sending += len(senders)
+            self.n_in_range += rec.in_range
+            for r, b in rec.heard:
+                for z, w, tau in pending[b]:
+                    self.settle(r, z, step)
+                    self.hear(r, z, w, tau, step, RADIO)
+                    self.n_hearing += 1
+            self.n_lost += sum(len(pending[b]) for _, b in rec.jammed)
+            return
+        n_messages = sum(len(m) for m in pending.values())
+        if not resolve_global(senders):
+            self.n_lost += n_messages * n  # n - 1 robots and the database
+            return
+        b = senders[0]
+        msgs = pending[b]
+        for r in range(n):
+            if r != b:
+                for z, w, tau in msgs:
+                    self.settle(r, z, step)
+                    self.hear(r, z, w, tau, step, RADIO)
+        db = self.database
+        changed = False
+        for z, w, tau in msgs:
+            before = db.w[z]
+            db.hear(z, w, tau)
+            changed = changed or db.w[z] != before
+        self.n_hearing += n_messages * n
+        if changed:
+            self._score(step, step * self.step_s)
+
+    def meet(self, i: int, j: int, step: int) -> None:
+        """Robots i and j meet: each tells the other one entry chosen among its w > 0 ones
+        (point to point, never lost); both are chosen before either is heard."""
+        self.n_meeting += 1
+        told = []
+        for a, b in ((i, j), (j, i)):
+            entries = self.known[a]
+            if entries:
+                z = entries[int(self._u_radio() * len(entries))]
+                self.settle(a, z, step)
+                mem = self.workers[a]
+                told.append((b, z, float(mem.w[z]), float(mem.tau[z])))
+        for b, z, w, tau in told:
+            self.settle(b, z, step)
+            self.hear(b, z, w, tau, step, MEETING)
+
+    def miss(self, r: int, z: int, step: int) -> bool:
+        """A scheduled crossing without detection of a zone with w > 1 (global communication,
+        broadcast forgetting): rule 2, and a broadcast (z, 1, step). Returns whether the zone's
+        crossings stay scheduled."""
+        mem = self.workers[r]
+        if not self.ideal and self.obj_at[z] >= 0 and mem.tau[z] == step:
+            # r saw the zone's object this step (phase 1/8, the only way tau == step before
+            # phase 3/8): a step holds one crossing of a zone, and that one was the sighting.
+            return True
+        self.n_cross_ring[self._ring[z]] += 1
+        self.n_forgetting += 1
+        mem.forget(z, float(step))
+        self._broadcast(r, z, STALE, float(step), step)
+        self._update_active(r, z, step, CROSSING)
+        return self._active[r * self.n_zones + z]
+
+    def cross(self, r: int, z: int, step: int) -> None:
+        """Robot r crosses zone z (``event.plain``, every crossing scheduled): over an object it
+        sees it with probability S_s/S_zone (rule 1), else rule 2; in the ideal mode a crossing
+        never sees, and never forgets an occupied zone."""
+        self.n_cross_ring[self._ring[z]] += 1
+        occupied = self.obj_at[z] >= 0
+        if occupied and not self.ideal and self._u_sense() < self._see[z]:
+            self.sight(r, z, step)
+        elif not (occupied and self.ideal):
+            mem = self.workers[r]
+            w = mem.w[z]
+            if w > 0.0:
+                if w != STALE:
+                    self.n_forgetting += 1
+                mem.forget(z, float(step))
+                if self.forget_broadcast and w > STALE:
+                    self._broadcast(r, z, STALE, float(step), step)
+
+    def visit_database(self, r: int, step: int) -> None:
+        """Robot r meets the database: it merges r's matrices with rule 3 entry by entry, and
+        r leaves with a copy of the database's (section 2.3)."""
+        self.n_db += 1
+        self.settle_all(r, step)
+        worker, db = self.workers[r], self.database
+        newer = worker.tau > db.tau
+        if newer.any():
+            weight_changes = bool(np.any(worker.w[newer] != db.w[newer]))
+            fresh = np.flatnonzero(newer & (db.w == 0.0))
+            db.merge(worker)
+            if fresh.size:
+                self.db_known.extend(fresh.tolist())
+            if weight_changes:
+                self._score(step, step * self.step_s)
+        worker.copy_from(db)
+        self.known[r] = list(self.db_known)
+
+    def relocate(self, i: int, t_s: float, step: int) -> None:
+        """Object i moves at ``t_s`` seconds, in step ``step`` (phase 0)."""
+        old, new = self.objects.relocate(i)
+        self.n_relocation += 1
+        if old == new:
+            return
+        acc = step - 1
+        lazy = not self.plain
+        if lazy:
+            for r in range(self.n_robots):
+                self.settle(r, old, acc)
+                self.settle(r, new, acc)
+        self._flush_zone(old)
+        self._flush_zone(new)
+        self.obj_at[old], self.obj_at[new] = -1, i
+        self._objmask[old], self._objmask[new] = False, True
+        self._set_lazy_rate(old)
+        self._set_lazy_rate(new)
+        if lazy and self.forget_broadcast:
+            for r in range(self.n_robots):
+                for z in (old, new):
+                    idx = r * self.n_zones + z
+                    if self._active[idx]:  # the rate changed: redraw (memoryless)
+                        self._cgen[idx] += 1
+                        self._schedule_crossing(r, z, step)
+                    self._update_active(r, z, step, RELOCATION)
+        if lazy and not self.ideal:  # the sighting rate is the new zone's
+            src = self._geo("sensing", self._sight_p[new])
+            for r in range(self.n_robots):
+                idx = r * self.n_objects + i
+                self._sgen[idx] += 1
+                self._timer(step + src() - 1 + SIGHTING, self._on_sighting, (r, i, self._sgen[idx]))
+        t_rec = min(max(t_s, (step - 1) * self.step_s), step * self.step_s)
+        self._score(step, t_rec)
+
+    def _score(self, step: int, t_s: float) -> None:
+        correct, incorrect = self.database.score(self.objects.zones)
+        self.trace.record(t_s, correct, incorrect)
+        if self.stop_when_learned and self.trace.learned and not self._stopping:
+            # Stop once the current event is done, before any other of this step.
+            self._stopping = True
+            self._stop_step = step
+            stop = Event(self.env)
+            stop._ok = True
+            stop._value = None
+            stop.callbacks.append(StopSimulation.callback)
+            self.env.schedule(stop, URGENT)
+
+    # ------------------------------------------------------------------ callbacks
+
+    def _on_sighting(self, ev: Timeout) -> None:
+        r, i, gen = ev._value
+        if gen != self._sgen[r * self.n_objects + i]:
+            return
+        step = int(self.env._now)
+        z = self.objects.zones[i]
+        if not (self.plain or self.ideal):
+            # The step's crossing of z is this sighting: settle the misses before it.
+            self.settle(r, z, step - 1)
+            if not self._active[r * self.n_zones + z]:
+                self._base_rows[r][z] = step
+            self.n_cross_ring[self._ring[z]] += 1
+        self.sight(r, z, step)
+        p = self.scenario.primitives.p_s if self.ideal else self._sight_p[z]
+        Timeout(self.env, self._geo("sensing", p)(), ev._value).callbacks.append(self._on_sighting)
+
+    def _on_crossing(self, ev: Timeout) -> None:
+        r, z, gen = ev._value
+        if gen != self._cgen[r * self.n_zones + z]:
+            return
+        if self.miss(r, z, int(self.env._now)):
+            g = self._geo("motion", self._lazy_p[z])()
+            Timeout(self.env, g, ev._value).callbacks.append(self._on_crossing)
+
+    def _on_crossing_plain(self, ev: Timeout) -> None:
+        r, z = ev._value
+        self.cross(r, z, int(self.env._now))
+        g = self._geo("motion", float(self.rates.cross[z]))()
+        Timeout(self.env, g, ev._value).callbacks.append(self._on_crossing_plain)
+
+    def _on_radio(self, ev: Timeout) -> None:
+        self.resolve_radio(ev._value)
+
+    def _on_meeting(self, ev: Timeout) -> None:
+        i, j = ev._value
+        self.meet(i, j, int(self.env._now))
+        g = self._geo("motion", self.scenario.primitives.p_r)()
+        Timeout(self.env, g, ev._value).callbacks.append(self._on_meeting)
+
+    def _on_database(self, ev: Timeout) -> None:
+        self.visit_database(ev._value, int(self.env._now))
+        g = self._geo("motion", self.scenario.primitives.p_db)()
+        Timeout(self.env, g, ev._value).callbacks.append(self._on_database)
+
+    def _on_relocation(self, ev: Timeout) -> None:
+        t_s, i, step = ev._value
+        self.relocate(i, t_s, step)
+        self._next_relocation()
+
+    def _next_relocation(self) -> None:
+        nxt = next(self._relocations, None)
+        if nxt is None:
+            return
+        t_s, i = nxt
+        step = max(1, math.ceil(t_s / self.step_s - 1e-9))
+        self._timer(step + RELOCATION, self._on_relocation, (t_s, i, step))
+
+    # ---------------------------------------------------------------------- run
+
+    def start(self) -> None:
+        """Schedule the first event of every process (called by :meth:`run`)."""
+        n, nz = self.n_robots, self.n_zones
+        prim = self.scenario.primitives
+        if self.plain:
+            self._base.fill(NEVER)
+            for r in range(n):
+                for z in range(nz):
+                    g = self._geo("motion", float(self.rates.cross[z]))()
+                    self._timer(g + SIGHTING, self._on_crossing_plain, (r, z))
+        if self.ideal or not self.plain:
+            for r in range(n):
+                for i, z in enumerate(self.objects.zones):
+                    p = prim.p_s if self.ideal else self._sight_p[z]
+                    g = self._geo("sensing", p)()
+                    self._timer(g + SIGHTING, self._on_sighting, (r, i, 0))
+        if self.local:
+            meet = self._geo("motion", prim.p_r)
+            for i in range(n):
+                for j in range(i + 1, n):
+                    self._timer(meet() + MEETING, self._on_meeting, (i, j))
+            visit = self._geo("motion", prim.p_db)
+            for r in range(n):
+                self._timer(visit() + DATABASE, self._on_database, r)
+        self._relocations = self.objects.relocation_times(self.scenario.end_s)
+        self._next_relocation()
+
+    def _finish_counts(self) -> list[int]:
+        """Crossings per ring: scheduled ones, plus the lazily drawn ones (section: settle)."""
+        if not self.plain:
+            for r in range(self.n_robots):
+                self.settle_all(r, self.steps)
+        for z in range(self.n_zones):
+            self._flush_zone(z)
+        rates = self.rates
+        p_kind = (rates.ring_value(rates.cross), rates.ring_value(rates.miss))
+        rng = self._streams.motion
+        out = list(self.n_cross_ring)
+        for kind in (0, 1):
+            for j in range(rates.n_rings):
+                trials = self._trials_b[kind][j]
+                extra = int(rng.binomial(trials, p_kind[kind][j])) if trials else 0
+                out[j] += self._ones_b[kind][j] + extra
+        return out
+
+    def run(self, observe: Callable[[], None] | None = None) -> Outcome:
+        """Simulate until the duration, or (static, no duration) until learned or the cap.
+
+        ``observe``, if given, is called after every simpy event (tests check invariants).
+        """
+        sc = self.scenario
+        if self.stop_when_learned and self.trace.learned:  # no objects: known from the start
+            return self._outcome(0.0, False)
+        self.start()
+        last = math.floor(sc.end_s / self.step_s + 1e-9)
+        if observe is None:
+            self.env.run(until=last + 1 + _END)
+        else:
+            env = self.env
+            try:
+                while env.peek() < last + 1 + _END:
+                    env.step()
+                    observe()
+            except StopSimulation:
+                pass
+        self.steps = self._stop_step if self._stopping else last
+        if sc.duration_s is not None:
+            return self._outcome(sc.duration_s, False)
+        if self.trace.learned:
+            return self._outcome(float(self.trace.learning_time_s or 0.0), False)
+        return self._outcome(sc.cap_s, True)
+
+    def _outcome(self, duration_s: float, capped: bool) -> Outcome:
+        per_ring = self._finish_counts()
+        n, k, n_obj = self.n_robots, self.steps, self.n_objects
+        events = {
+            "crossing": sum(per_ring),
+            "sighting": self.n_sighting,
+            "forgetting": self.n_forgetting,
+            "robot_meeting": self.n_meeting,
+            "db_meeting": self.n_db,
+            "broadcast": self.n_broadcast,
+            "broadcast_lost": self.n_lost,
+            "hearing": self.n_hearing,
+            "relocation": self.n_relocation,
+        }
+        rates: dict[str, float] = {}
+        robot_steps = n * k
+        if robot_steps:
+            if n_obj:
+                rates["p_s"] = self.n_sighting / (robot_steps * n_obj)
+            if self.local:
+                rates["p_db"] = self.n_db / robot_steps
+                if n > 1:
+                    rates["p_r"] = self.n_meeting / (k * n * (n - 1) / 2)
+                    if self.n_sending:
+                        rates["p_c"] = self.n_in_range / (self.n_sending * (n - 1))
+        zones_per_ring = self.rates.zones_per_ring.tolist()
+        extra: dict[str, object] = {
+            "steps": k,
+            "crossings_per_ring": per_ring,
+            "crossing_rate_per_ring": [
+                c / (robot_steps * m) if robot_steps else 0.0
+                for c, m in zip(per_ring, zones_per_ring, strict=True)
+            ],
+        }
+        return Outcome(self.trace, duration_s, capped, events, rates, extra)

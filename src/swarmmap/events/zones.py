@@ -1,0 +1,145 @@
+"""Per-zone probabilities of the event backend: crossings, sightings and misses (issue 3).
+
+A robot crosses zone z in a step with probability ``cross[z]``: the zone's share of the arena,
+S_zone / A (DESIGN.md, the event backend), unless ``event.ring_weights`` gives each ring its own
+share of the crossings (a calibration from the sensor backend). Over a zone holding an object
+the robot passes over the patch, and sees it (rule 1), with probability ``see[z]`` =
+P_s * A / S_zone (S_s / S_zone for the geometric P_s), so that an object is seen at rate
+cross * see = P_s per step under uniform coverage whatever its zone; otherwise the crossing is
+one without detection (rule 2). In the ideal mode sightings do not come from crossings: each
+object is seen at rate P_s per step (section 3) and a crossing never forgets an occupied zone.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from swarmmap.config import schema
+from swarmmap.errors import ConfigError
+from swarmmap.geometry import ZoneGrid
+from swarmmap.scenario import Scenario
+
+__all__ = ["ZoneRates", "event_options", "ring_index", "zone_rates"]
+
+
+def event_options(options: Mapping[str, Any]) -> dict[str, Any]:
+    """The ``event`` config section with the schema's defaults under any key it lacks.
+
+    A scenario built by :func:`swarmmap.experiment.scenario_for` carries the validated section;
+    one built by hand may carry less. The defaults are read from the schema, the one source.
+    """
+    props = schema()["properties"]["event"]["properties"]
+    out = {k: v["default"] for k, v in props.items()}
+    out.update(options)
+    return out
+
+
+def ring_index(zones: ZoneGrid) -> tuple[NDArray[np.int64], int]:
+    """The ring of every zone and the number of rings.
+
+    Round arenas: the polar grid's ring (0 at the centre). Square arena: the square shell,
+    0 for the central cells out to ceil(grid/2) - 1 for the cells along the wall.
+    """
+    if zones.shape == "round":
+        ring = np.arange(zones.n_zones, dtype=np.int64) // zones.sectors
+        return ring, zones.rings
+    g = zones.rings
+    row, col = np.divmod(np.arange(zones.n_zones, dtype=np.int64), g)
+    edge = np.minimum(np.minimum(row, col), np.minimum(g - 1 - row, g - 1 - col))
+    n_rings = (g + 1) // 2
+    return (n_rings - 1 - edge).astype(np.int64), n_rings
+
+
+@dataclass(frozen=True, eq=False)
+class ZoneRates:
+    """Per-step probabilities of the events of one robot in each zone, shape (n_zones,).
+
+    Attributes
+    ----------
+    ring
+        Ring of each zone (see :func:`ring_index`).
+    cross
+        Probability of crossing the zone in a step.
+    see
+        Probability of passing over the zone's patch given a crossing (normal mode).
+    sight
+        Probability of seeing the zone's object in a step: ``cross * see``, or P_s (ideal).
+    miss
+        Probability of a crossing without detection of an occupied zone in a step without a
+        sighting: ``cross * (1 - see) / (1 - sight)`` (a step holds at most one crossing of a
+        zone), or ``cross`` in the ideal mode, where sightings are independent of crossings.
+    """
+
+    ring: NDArray[np.int64]
+    n_rings: int
+    cross: NDArray[np.float64]
+    see: NDArray[np.float64]
+    sight: NDArray[np.float64]
+    miss: NDArray[np.float64]
+
+    @property
+    def zones_per_ring(self) -> NDArray[np.int64]:
+        return np.bincount(self.ring, minlength=self.n_rings)
+
+    def ring_value(self, values: NDArray[np.float64]) -> list[float]:
+        """The value of a per-zone array in each ring (constant over a ring's zones)."""
+        first = [int(np.flatnonzero(self.ring == j)[0]) for j in range(self.n_rings)]
+        return [float(values[z]) for z in first]
+
+
+def _crossing(zones: ZoneGrid, area_m2: float, weights: Sequence[float] | None, field: str):
+    ring, n_rings = ring_index(zones)
+    if weights is None:
+        return ring, n_rings, np.asarray(zones.areas_m2) / area_m2
+    if len(weights) != n_rings:
+        raise ConfigError(
+            field, list(weights), f"null or a list of {n_rings} numbers > 0, one per ring"
+        )
+    share = np.asarray(weights, dtype=float) / float(np.sum(weights))
+    per_ring = np.bincount(ring, minlength=n_rings)
+    return ring, n_rings, share[ring] / per_ring[ring]
+
+
+def zone_rates(scenario: Scenario, ring_weights: Sequence[float] | None = None) -> ZoneRates:
+    """The per-zone probabilities of a scenario (module docstring).
+
+    Raises
+    ------
+    ConfigError
+        If ring_weights has the wrong length, or (normal mode) P_s is so large that a crossing
+        would see an object with probability above 1 in some usable zone.
+    """
+    arena = scenario.arena
+    zones = arena.zones
+    field = f"event.ring_weights.{arena.name}"
+    ring, n_rings, cross = _crossing(zones, arena.area_m2, ring_weights, field)
+    p_s = scenario.primitives.p_s
+    see = np.minimum(1.0, p_s * arena.area_m2 / np.asarray(zones.areas_m2))
+    if scenario.ideal:
+        sight = np.full(zones.n_zones, p_s)
+        miss = cross.copy()
+    else:
+        worst = float(np.max((p_s * arena.area_m2 / zones.areas_m2)[zones.usable], initial=0))
+        if scenario.n_objects and worst > 1.0:
+            rates_p_s = scenario.constants.rates.p_s
+            key = "model.p_s_scale" if rates_p_s is None else "model.rates.p_s"
+            limit = p_s / worst
+            raise ConfigError(
+                key,
+                rates_p_s if rates_p_s is not None else scenario.constants.p_s_scale,
+                f"a value giving P_s <= {limit:.4g} in the {arena.name} arena (P_s = {p_s:.4g}"
+                " now): a robot crossing a zone sees its object with probability"
+                " P_s * A / S_zone <= 1; or use --ideal",
+            )
+        sight = cross * see
+        with np.errstate(divide="ignore", invalid="ignore"):
+            miss = np.where(sight < 1.0, cross * (1.0 - see) / (1.0 - sight), 0.0)
+    ro = [np.ascontiguousarray(a) for a in (ring, cross, see, sight, miss)]
+    for a in ro:
+        a.setflags(write=False)
+    return ZoneRates(ro[0], n_rings, ro[1], ro[2], ro[3], ro[4])
