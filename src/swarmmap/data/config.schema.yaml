@@ -310,6 +310,10 @@ properties:
           Odometry reset on hitting a wall (9th IR above wall_reset_ir): full sets the estimate to
           the true position (section 2.1), radial only corrects the distance to the centre, none
           never resets on walls.
+      database_reset:
+        type: boolean
+        default: true
+        description: Odometry reset to the true position on meeting the database robot (section 2.1); false never resets there.
       wall_reset_ir:
         type: number
         exclusiveMinimum: 0

@@ -61,6 +61,7 @@ from swarmmap.sensor.params import (
     PF_WALL_RESET_IR,
     PF_WHEEL_BASE,
     PI_DB,
+    PI_DB_RESET,
     PI_EXPLORE,
     PI_KPS,
     PI_RINGS,
@@ -294,7 +295,7 @@ def cycle(  # the fused kernel takes every array it touches; see the module docs
                     events[n_ev, 1] = i
                     events[n_ev, 2] = -1
                     n_ev += 1
-                    if not kps:
+                    if not kps and pi[PI_DB_RESET]:
                         fs[i, FS_EX] = xi
                         fs[i, FS_EY] = yi
                         stats[ST_DB_RESET] += 1.0

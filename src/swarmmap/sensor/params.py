@@ -51,6 +51,7 @@ class SensorParams:
     kps_noise_m: float
     wall_reset: Literal["full", "radial", "none"]
     wall_reset_ir: float
+    database_reset: bool
     meeting_ir: float
     meeting_release_m: float
     avoidance_bias: tuple[float, float]
@@ -122,6 +123,7 @@ def params_for(scenario: Scenario) -> SensorParams:
         kps_noise_m=float(o["kps_noise_m"]),
         wall_reset=o["wall_reset"],
         wall_reset_ir=float(o["wall_reset_ir"]),
+        database_reset=bool(o["database_reset"]),
         meeting_ir=float(o["meeting_ir"]),
         meeting_release_m=float(o["meeting_release_m"]),
         avoidance_bias=(float(o["avoidance"]["bias"][0]), float(o["avoidance"]["bias"][1])),
@@ -177,7 +179,8 @@ PI_DB = 3  # 1 when the database robot stands at the centre
 PI_KPS = 4  # 1: positioning system instead of odometry
 PI_WALL_RESET = 5  # 0 none, 1 full, 2 radial
 PI_EXPLORE = 6  # 0 off, 1 side, 2 aim
-N_PI = 7
+PI_DB_RESET = 7  # 1: odometry reset on meeting the database
+N_PI = 8
 
 _WALL_RESET = {"none": 0, "full": 1, "radial": 2}
 
@@ -222,4 +225,5 @@ def pack(
     pi[PI_KPS] = int(p.positioning == "kps")
     pi[PI_WALL_RESET] = _WALL_RESET[p.wall_reset]
     pi[PI_EXPLORE] = 0 if not p.exploration else (1 if p.exploration_turn == "side" else 2)
+    pi[PI_DB_RESET] = int(p.database_reset)
     return pf, pi
