@@ -242,7 +242,7 @@ def test_local_broadcast_range_and_interference():
     assert mems[1].w[8] == 0.0
     assert mems[1].w[9] == 0.0
     assert mems[3].w[9] == pytest.approx(49.5)
-    assert events["broadcast_interfered"] == 1
+    assert events["broadcast_lost"] == 2  # robot 1 loses both messages
     # P_c bookkeeping: per broadcaster, the other workers within range
     assert radio.exposed == 3 * 3
     assert radio.in_range == 1 + 1 + 2

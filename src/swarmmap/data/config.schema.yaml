@@ -412,12 +412,13 @@ properties:
             description: Wheel speed while turning on the spot, as a fraction of the top speed.
       global_forgetting:
         type: string
-        enum: [none, broadcast]
+        enum: [broadcast, none]
         default: broadcast
         description: >
-          How the database forgets under global communication (the paper is silent): none, it
-          only hears discoveries; broadcast, a robot that forgets (rule 2) a zone the database
-          holds broadcasts (zone, 1, t) as it broadcasts discoveries. docs/sensor-backend.md.
+          How the database forgets under global communication (the paper is silent), as
+          event.global_forgetting: broadcast, a worker whose rule 2 turns an entry with w > 1
+          to 1 broadcasts (zone, 1, t), heard (rule 3) and jammed like a sighting; none, only
+          sightings are broadcast and the database never forgets.
   # <<pipeline sections: issue 5/6 insert `figures:`, `comparison:`, `calibration:`... here>>
   figures:
     type: object

@@ -61,6 +61,7 @@ def measurements(
     ring_occ: NDArray[np.float64],
     ring_cross: NDArray[np.float64],
     ring_area: NDArray[np.float64],
+    zones_per_ring: NDArray[np.int64],
     *,
     n_robots: int,
     n_objects: int,
@@ -108,6 +109,11 @@ def measurements(
         "occupancy": {k: v for k, v in occupancy.items() if v is not None},
         "ring_visit_frequency": (ring_occ / total_occ).tolist() if total_occ else [],
         "ring_crossing_share": (ring_cross / total_cross).tolist() if total_cross else [],
+        "crossings_per_ring": [int(c) for c in ring_cross],
+        "crossing_rate_per_ring": [
+            c / (n_robots * steps * m) if steps else 0.0
+            for c, m in zip(ring_cross, zones_per_ring, strict=True)
+        ],
         "ring_area_share": ring_area.tolist(),
         "odometry": {
             "mean_error_m": mean_err,
@@ -126,7 +132,7 @@ def measurements(
             else 0.0,
             "turning_fraction": stats[kernel.ST_TURNING] / n_samples if n_samples else 0.0,
             "avoiding_fraction": stats[kernel.ST_AVOIDING] / n_samples if n_samples else 0.0,
-            "zone_crossings_per_s": stats[kernel.ST_EST_CROSS] / (robot_cycles * dt_s)
+            "estimated_crossings_per_s": stats[kernel.ST_EST_CROSS] / (robot_cycles * dt_s)
             if robot_cycles
             else 0.0,
             "max_robot_overlap_m": max(0.0, float(stats[kernel.ST_MAX_OVERLAP])),
@@ -140,6 +146,6 @@ def measurements(
         "escape_turn": int(stats[kernel.ST_ESCAPES]),
         "odometry_reset_wall": int(stats[kernel.ST_WALL_RESET]),
         "odometry_reset_db": int(stats[kernel.ST_DB_RESET]),
-        "zone_crossing": int(stats[kernel.ST_EST_CROSS]),
+        "crossing": int(stats[kernel.ST_TRUE_CROSS]),
     }
     return rates, extra, events

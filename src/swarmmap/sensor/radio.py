@@ -17,8 +17,11 @@ above the stale weight also broadcasts (zone, 1, t), which is how the database f
 ``none`` the database never forgets (docs/sensor-backend.md).
 
 Interference: broadcasts made in the same control cycle are simultaneous. Locally, a listener
-in range of two or more broadcasters hears none of them; globally, two or more broadcasters in
-one cycle are all lost. A broadcaster does not hear while it transmits.
+in range of two or more broadcasters hears none of them, and a broadcaster hears nobody while
+it transmits; globally, two or more broadcasters in one cycle are all lost. The event counts
+follow the event backend's definitions: ``hearing`` per (listener, message) delivered,
+``broadcast_lost`` per (listener, message) jammed, the database counting as a listener under
+global communication.
 """
 
 from __future__ import annotations
@@ -90,33 +93,33 @@ class Radio:
         for m in messages:
             by_sender.setdefault(m.sender, []).append(m)
         if self.comm == "global":
-            if len(by_sender) > 1:
-                self.events["broadcast_interfered"] += len(messages)
+            if len(by_sender) > 1:  # lost for the n - 1 other workers and the database
+                self.events["broadcast_lost"] += len(messages) * n
                 return False
             changed = False
             for m in messages:
                 for j, mem in enumerate(workers):
                     if j != m.sender:
                         mem.hear(m.zone, m.w, m.tau)
-                        self.events["broadcast_heard"] += 1
                 changed = database.hear(m.zone, m.w, m.tau) or changed
+            self.events["hearing"] += len(messages) * n
             return changed
         senders = list(by_sender)
         d2 = np.sum((xy[None, :, :] - xy[senders][:, None, :]) ** 2, axis=2)
-        audible = d2 <= self.range2  # (sender, worker); a sender is within its own range
-        self.in_range += int(audible.sum()) - len(senders)
+        audible = d2 <= self.range2  # (sender, worker)
+        for k, b in enumerate(senders):
+            audible[k, b] = False  # a sender does not hear itself
+        self.in_range += int(audible.sum())
         self.exposed += len(senders) * (n - 1)
         sending = set(senders)
         for j in range(n):
-            if j in sending:
-                continue
             heard = np.flatnonzero(audible[:, j])
-            if heard.size == 1:
+            if heard.size == 1 and j not in sending:
                 for m in by_sender[senders[int(heard[0])]]:
                     workers[j].hear(m.zone, m.w, m.tau)
-                    self.events["broadcast_heard"] += 1
-            elif heard.size > 1:
-                self.events["broadcast_interfered"] += 1
+                    self.events["hearing"] += 1
+            else:  # jammed: every message of every broadcaster in range is lost to j
+                self.events["broadcast_lost"] += sum(len(by_sender[senders[k]]) for k in heard)
         return False
 
     def meet(self, i: int, j: int, workers: Sequence[Memory]) -> None:

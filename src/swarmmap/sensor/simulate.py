@@ -239,10 +239,11 @@ class Simulation:
                 messages.append(Broadcast(a, b, SEEN, t))
             elif kind == kernel.EV_EXIT:
                 before = workers[a].w[b]
-                if workers[a].forget(b, t):
+                workers[a].forget(b, t)
+                if before > 0.0 and before != STALE:  # the entry turned stale (event backend)
                     counts["forgetting"] += 1
-                    if forget_broadcast and before > STALE:
-                        messages.append(Broadcast(a, b, STALE, t))
+                if forget_broadcast and before > STALE:
+                    messages.append(Broadcast(a, b, STALE, t))
             elif kind == kernel.EV_PAIR:
                 meetings.append((a, b))
             else:
@@ -302,6 +303,7 @@ class Simulation:
             self.ring_occ,
             self.ring_cross,
             self.ring_area,
+            np.bincount(self.zring),
             n_robots=self.n,
             n_objects=self.objects.n_objects,
             step_s=sc.primitives.step_s,
