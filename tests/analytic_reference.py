@@ -72,8 +72,9 @@ def eq1_success(learn: np.ndarray, p_db: float, n_robots: int, normalised: bool)
 def consistent_local_survival(
     horizon: int, p_s: float, p_db: float, h: float, n_robots: int, n_objects: int
 ) -> np.ndarray:
-    """1 - P_success(T), T = 0..horizon-1, of the consistent local model: the backward birth
-    chain stepped one step at a time, every matrix entry from math.comb."""
+    """1 - P_success(T), T = 0..horizon-1, of the consistent local model (a meeting delivers
+    what was learned in its own step): the backward birth chain stepped one step at a time,
+    every matrix entry from math.comb."""
     n = n_robots
     q, d = 1 - p_s, 1 - p_db
     phi = [q**a * (q + p_s * (1 - h) ** a) ** (n - a) for a in range(n + 1)]
@@ -85,7 +86,7 @@ def consistent_local_survival(
     for m in range(1, n_objects + 1):
         x = np.zeros(n + 1)
         x[0] = 1.0
-        for T in range(2, horizon):
+        for T in range(1, horizon):
             x = (x @ bm) * np.array(phi) ** m
             moments[m - 1, T] = x.sum()
     out = np.zeros(horizon)
@@ -101,7 +102,8 @@ def consistent_brute_force(
     T: int, p_s: float, p_db: float, h: float, n_robots: int, n_objects: int
 ) -> float:
     """P_success(T) of the consistent local model by enumerating every robot's last database
-    meeting L_i in {0, 1, ..., T} (the definition, not the chain): small N_r and T only."""
+    meeting L_i in {0, 1, ..., T} (the definition, not the chain): a robot delivers an object
+    iff it learned it at a step t <= L_i. Small N_r and T only."""
     q, d = 1 - p_s, 1 - p_db
 
     def p_last(L: int) -> float:
@@ -111,8 +113,8 @@ def consistent_brute_force(
     for lasts in itertools.product(range(T + 1), repeat=n_robots):
         weight = math.prod(p_last(L) for L in lasts)
         g = 1.0
-        for t in range(1, T):
-            a = sum(1 for L in lasts if t < L)
+        for t in range(1, T + 1):
+            a = sum(1 for L in lasts if t <= L)
             g *= q**a * (q + p_s * (1 - h) ** a) ** (n_robots - a)
         total += weight * (1 - g) ** n_objects
     return total
@@ -153,10 +155,11 @@ def mc_local(
 ) -> np.ndarray:
     """Learning times [steps] of the idealised local process, simulated step by step.
 
-    Per step: database meetings first (a robot delivers what it knew before the step), then
-    sightings, each broadcast to robots in range (P_c per pair) and lost to a listener that is
-    broadcasting itself or hears two broadcasters; with ``gossip``, robot pairs that meet (P_r)
-    each pass one location chosen uniformly among those they know.
+    Per step, in the event backend's order: sightings, each broadcast to robots in range (P_c
+    per pair) and lost to a listener that is broadcasting itself or in range of two
+    broadcasters; with ``gossip``, robot pairs that meet (P_r) each pass one location chosen
+    uniformly among those they know; then database meetings (the database takes what the robot
+    knows, the robot the database's copy).
     """
     know = np.zeros((replicas, n_robots, n_objects), bool)
     db = np.zeros((replicas, n_objects), bool)
@@ -168,11 +171,6 @@ def mc_local(
     while alive.size and t < max_steps:
         t += 1
         k, d, n = know[alive], db[alive], alive.size
-        meet_db = rng.random((n, n_robots)) < p_db
-        for i in range(n_robots):
-            mi = meet_db[:, i]
-            d[mi] |= k[mi, i]
-            k[mi, i] |= d[mi]
         see = rng.random((n, n_robots, n_objects)) < p_s
         heard = np.zeros_like(see)
         if n_robots > 1:
@@ -194,6 +192,11 @@ def mc_local(
                     pick = (rng.random(kk.shape) * kk).argmax(1)
                     has = kk.any(1)
                     k[rr[has], dst[has], pick[has]] = True
+        meet_db = rng.random((n, n_robots)) < p_db
+        for i in range(n_robots):
+            mi = meet_db[:, i]
+            d[mi] |= k[mi, i]
+            k[mi, i] |= d[mi]
         know[alive], db[alive] = k, d
         fin = d.all(1)
         done[alive[fin]] = t

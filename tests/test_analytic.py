@@ -227,11 +227,12 @@ def test_one_robot_has_no_hearing():
     t = np.arange(1, 301)
     np.testing.assert_allclose(b.not_learn, 1 - pr.p_s, rtol=1e-14)
     np.testing.assert_allclose(b.learn_all, (1 - (1 - pr.p_s) ** t) ** 10, rtol=1e-12)
-    # and the consistent variant with one robot is equation (1) without the normalisation
+    # and the consistent variant with one robot is equation (1) without the normalisation, one
+    # step earlier (a meeting delivers what the robot learned in its own step)
     a = learning_time(pr, "local", 1, 10, "consistent")
     u = learning_time(pr, "local", 1, 10, "unnormalised")
-    n = min(a.horizon, u.horizon)
-    np.testing.assert_allclose(a.survival[:n], u.survival[:n], rtol=1e-9, atol=1e-15)
+    n = min(a.horizon, u.horizon) - 1
+    np.testing.assert_allclose(a.survival[:n], u.survival[1 : n + 1], rtol=1e-9, atol=1e-15)
 
 
 @pytest.mark.parametrize(("comm", "variant"), [("local", "consistent"), ("global", "as_printed")])

@@ -43,18 +43,28 @@ def test_step_factor_and_birth_matrix_by_hand():
 
 
 def test_two_robots_one_object_by_hand():
-    """T = 2: the database holds the location iff a robot that knew it after step 1 meets the
-    database at step 2. P(both know) = .1^2 + 2 (.1)(.9)(.4) = .082, P(only robot 1) =
-    .1 (.9)(.6) = .054; P = .082 (1 - .7^2) + 2 (.054)(.3) = .07422."""
+    """T = 1: the database holds the location iff a robot that learned it in step 1 meets the
+    database in step 1 (sightings and radio come first within a step). P(both know) =
+    .1^2 + 2 (.1)(.9)(.4) = .082, P(only robot 1) = .1 (.9)(.6) = .054;
+    P = .082 (1 - .7^2) + 2 (.054)(.3) = .07422. Counting only meetings after the learning
+    step (equation (1)'s convention) moves the same value to T = 2."""
     g = consistent.delivery_moments(3, 0.1, 0.3, 0.4, 2, 1)
-    assert 1 - g[0, 2] == pytest.approx(0.07422, rel=1e-12)
+    assert g[0, 0] == 1.0
+    assert 1 - g[0, 1] == pytest.approx(0.07422, rel=1e-12)
+    g = consistent.delivery_moments(3, 0.1, 0.3, 0.4, 2, 1, same_step=False)
     assert g[0, 0] == g[0, 1] == 1.0
+    assert 1 - g[0, 2] == pytest.approx(0.07422, rel=1e-12)
 
 
 def test_one_robot_is_the_convolution_by_hand():
-    # N_r = N_s = 1: P(T) = sum_t1 P_s q^(t1-1) (1 - d^(T-t1)); T=2: .1*.3; T=3: .1*.51 + .09*.3
+    # N_r = N_s = 1: P(T) = sum_t1 P_s q^(t1-1) (1 - d^(T-t1+1)); T=1: .1*.3; T=2: .1*.51 + .09*.3
     g = consistent.delivery_moments(4, 0.1, 0.3, 0.0, 1, 1)
-    np.testing.assert_allclose(1 - g[0], [0.0, 0.0, 0.03, 0.078], rtol=1e-13, atol=1e-16)
+    np.testing.assert_allclose(
+        1 - g[0],
+        [0.0, 0.03, 0.078, 0.1 * 0.657 + 0.09 * 0.51 + 0.081 * 0.3],
+        rtol=1e-13,
+        atol=1e-16,
+    )
 
 
 @pytest.mark.parametrize(("n_robots", "n_objects", "h"), [(2, 1, 0.3), (2, 3, 0.5), (3, 2, 0.2)])
@@ -82,12 +92,12 @@ def test_cascade_matches_stepwise_chain(n_robots, n_objects):
 
 
 def test_no_hearing_closed_form():
-    """With h = 0, E[G^m] = E[q^(m M)]^N_r, M = steps before a robot's last meeting."""
+    """With h = 0, E[G^m] = E[q^(m M)]^N_r, M = the steps up to a robot's last meeting."""
     p_s, p_db, n, T = 0.05, 0.1, 3, 40
     q, d = 1 - p_s, 1 - p_db
     g = consistent.delivery_moments(T + 1, p_s, p_db, 0.0, n, 2)
     for m in (1, 2):
-        one = d**T + sum(p_db * d**k * q ** (m * (T - 1 - k)) for k in range(T))
+        one = d**T + sum(p_db * d**k * q ** (m * (T - k)) for k in range(T))
         assert g[m - 1, T] == pytest.approx(one**n, rel=1e-12)
 
 

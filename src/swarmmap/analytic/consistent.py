@@ -8,28 +8,31 @@ paper's unit and independently across robots i = 1..N_r and objects j = 1..N_s:
   interference, i.e. the listener is not broadcasting itself and no third robot in its range is
   (:func:`hearing_probability`);
 * robot i meets the database with probability P_db; the database then records every location
-  robot i knew before that step (and robot i leaves with the database's copy, which cannot teach
-  the database anything new, so it does not enter the learning time);
+  robot i knows, including what it saw or heard in that same step (the event backend resolves
+  sightings and radio before database meetings within a step); robot i leaves with the
+  database's copy, which cannot teach the database anything new, so it does not enter the
+  learning time;
 * the database has learned when it holds all N_s locations.
 
 Robot-robot point-to-point exchanges are left out (tests/test_analytic_model.py measures their
 effect with a small Monte Carlo of the same process: a few per cent at most).
 
 Derivation (docs/model.md). Fix T and let L_i be robot i's last database meeting in 1..T (0 if
-none). Given the L_i, object j is still missing at T iff no robot knew it before its own last
-meeting: at every step t, each robot with L_i > t ("constrained") must not learn j. With A(t)
+none). Given the L_i, object j is still missing at T iff no robot knew it by its own last
+meeting: at every step t, each robot with L_i >= t ("constrained") must not learn j. With A(t)
 constrained robots, a step contributes phi(A) = q^A (q + P_s (1-h)^A)^(N_r - A), q = 1 - P_s:
 constrained robots must not see j; the others may, as long as no constrained robot hears them.
-So P(j missing | L) = G = prod_t phi(A(t)), the objects are independent given L, and
+So P(j missing | L) = G = prod_{t=1}^T phi(A(t)), the objects are independent given L, and
 
     P_success(T) = E[(1 - G)^N_s] = sum_m C(N_s, m) (-1)^m E[G^m].
 
 Read backwards from T, A is a pure-birth chain (each robot not yet met joins with P_db per
 step), so E[G^m] is a product along an (N_r + 1)-state triangular Markov chain, evaluated for all
 T at once by a cascade of first-order recursions: O(N_s N_r^2 T). With one robot it is exactly
-equation (1) with the normalisation removed: the learning time's pmf convolved with
-P_see-database. With h = 0 it reduces to the closed form E[q^(m M)]^N_r, M the steps before a
-robot's last meeting.
+equation (1) with the normalisation removed, the learning time's pmf convolved with
+P_see-database, up to the order within a step: equation (1) counts meetings in (t1, T], the
+simulation in [t1, T] (``same_step=False`` gives the former). With h = 0 it reduces to the
+closed form E[q^(m M)]^N_r, M the number of steps up to a robot's last meeting.
 """
 
 from __future__ import annotations
@@ -96,32 +99,41 @@ def delivery_rates(p_s: float, p_db: float, h: float, n_robots: int) -> FloatArr
 
 
 def delivery_moments(
-    horizon: int, p_s: float, p_db: float, h: float, n_robots: int, max_power: int
+    horizon: int,
+    p_s: float,
+    p_db: float,
+    h: float,
+    n_robots: int,
+    max_power: int,
+    same_step: bool = True,
 ) -> FloatArray:
     """E[G^m](T) for m = 1..max_power and T = 0..horizon-1, shape (max_power, horizon).
 
     ``1 - E[G](T)`` is the probability that the database holds one given location by step T.
+    ``same_step``: a database meeting delivers what the robot learned in the same step (the
+    event backend's order); False: only what it knew before (equation (1)'s (t1, T]).
     The chain x_s = (x_{s-1} B) * phi^m is lower-triangular in the state order used here
     (state a feeds states a' >= a), so each state is a first-order recursion driven by the
     states before it: one ``lfilter`` and one matrix-vector product per state and power.
     """
     n = n_robots
     out = np.ones((max_power, horizon))
-    if horizon <= 2:
+    if horizon < 2:
         return out
     phi = step_factor(p_s, h, n)
     bm = birth_matrix(n, p_db)
     diag = np.diag(bm)
-    steps = horizon - 1  # x_0 .. x_{H-2}; E[G^m](T) = sum_a x_{T-1}(a) for T >= 1
+    # E[G^m](T) = sum_a x_T(a) (same step) or x_{T-1}(a) (strictly before), x_0 = delta_0
+    steps = horizon if same_step else horizon - 1
     for m in range(1, max_power + 1):
         pm = phi**m
         c = pm * diag
         x = np.zeros((n + 1, steps))
         x[0] = np.exp(np.arange(steps) * math.log(c[0])) if c[0] > 0 else np.eye(1, steps)[0]
-        for k in range(1, n + 1):
+        for k in range(1, n + 1 if steps > 1 else 1):
             drive = pm[k] * (bm[:k, k] @ x[:k, :-1])  # u_s for s = 1..steps-1
             x[k, 1:] = lfilter([1.0], [1.0, -c[k]], drive)
-        out[m - 1, 1:] = x.sum(axis=0)
+        out[m - 1, horizon - steps :] = x.sum(axis=0)
     return out
 
 
