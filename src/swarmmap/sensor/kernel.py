@@ -14,8 +14,8 @@ State layout (rows are workers):
 
 - ``fs`` floats: estimated x, y; remaining turn angle; turn direction; commanded left and
   right wheel speeds; last compass reading; time spent below the escape speed (``FS_*``).
-- ``ist`` integers: estimated zone; patch seen in this zone visit; last ground reading; true
-  zone; at-wall flag (``IS_*``).
+- ``ist`` integers: estimated zone; patch seen in this (estimated) zone visit; last ground
+  reading; true zone; at-wall flag; patch passed over in this true zone visit (``IS_*``).
 - ``pair[i, j]``: workers i and j are in a meeting; ``dbc[i]``: worker i is meeting the
   database; ``onp[i, o]``: worker i's centre is over patch o (true, for the rates).
 - ``cnt[i, z]``: worker i's crossings of zone z (the exploration module's counts).
@@ -86,8 +86,8 @@ __all__ = [
 FS_EX, FS_EY, FS_TURN, FS_TDIR, FS_VL, FS_VR, FS_PSI, FS_SLOW = range(8)
 N_FS = 8
 # ist columns
-IS_EZONE, IS_VISIT, IS_GROUND, IS_TZONE, IS_WALL = range(5)
-N_IS = 5
+IS_EZONE, IS_VISIT, IS_GROUND, IS_TZONE, IS_WALL, IS_TVISIT = range(6)
+N_IS = 6
 
 # Event types handed to Python: (type, a, b).
 EV_SIGHT = 1  # worker a's ground sensor finds a patch; b = its estimated zone
@@ -131,8 +131,10 @@ NM_UNIF = 2
     ST_TURNING,
     ST_AVOIDING,
     ST_ESCAPES,
-) = range(27)
-N_STATS = 27
+    ST_OCC_VISITS,
+    ST_OCC_VISITS_SEEN,
+) = range(29)
+N_STATS = 29
 
 
 @numba.njit(cache=True)
@@ -325,17 +327,25 @@ def cycle(  # the fused kernel takes every array it touches; see the module docs
         # True zone (statistics) and estimated zone (learning, exploration).
         tz = zone_of(xi, yi, pf, pi)
         ring_occ[zring[tz]] += 1.0
+        under = ground(xi, yi, patch_xy, n_obj, square, half_patch)
         if tz != ist[i, IS_TZONE]:
-            if ist[i, IS_TZONE] >= 0:
+            old_tz = ist[i, IS_TZONE]
+            if old_tz >= 0:
                 stats[ST_TRUE_CROSS] += 1.0
                 ring_cross[zring[tz]] += 1.0
+                for o in range(n_obj):
+                    if patch_zone[o] == old_tz:  # a visit of an occupied zone ends
+                        stats[ST_OCC_VISITS] += 1.0
+                        stats[ST_OCC_VISITS_SEEN] += ist[i, IS_TVISIT]
             ist[i, IS_TZONE] = tz
+            ist[i, IS_TVISIT] = 0
+        if under >= 0:
+            ist[i, IS_TVISIT] = 1
         ez = zone_of(ex, ey, pf, pi)
         if ez != tz:
             stats[ST_ZONE_WRONG] += 1.0
 
         # Ground sensor: the patch under the robot's centre, read with an error rate.
-        under = ground(xi, yi, patch_xy, n_obj, square, half_patch)
         for o in range(n_obj):
             on = 1 if o == under else 0
             if on:

@@ -138,6 +138,8 @@ def measurements(
             "max_robot_overlap_m": max(0.0, float(stats[kernel.ST_MAX_OVERLAP])),
             "max_wall_overrun_m": max(0.0, float(stats[kernel.ST_MAX_WALL_OUT])),
         },
+        "crossings_per_step": stats[kernel.ST_TRUE_CROSS] / (n_robots * steps) if steps else 0.0,
+        "see_given_crossing": _rate(stats[kernel.ST_OCC_VISITS_SEEN], stats[kernel.ST_OCC_VISITS]),
         "model_steps_per_robot": steps,
         "simulated_s": simulated_s,
     }

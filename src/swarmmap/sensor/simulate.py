@@ -159,6 +159,11 @@ class Simulation:
         self.workers = [Memory(n_zones) for _ in range(n)]
         self.database = Memory(n_zones)
         self.trace = DatabaseTrace(scenario.n_objects)
+        # First time every object has been known in its current zone at least once (not
+        # necessarily all at the same time): the model's event "all N_s locations have been
+        # transmitted" (section 3.1), beside the trace's simultaneous learning time.
+        self._known_once = [False] * n_obj
+        self.all_known_once_s: float | None = 0.0 if n_obj == 0 else None
         self.events: Counter[str] = Counter()
         self.radio = Radio(scenario.comm, p.radio_range_m, streams.radio, self.events)
         self._relocations = self.objects.relocation_times(scenario.end_s)
@@ -259,8 +264,16 @@ class Simulation:
             self._record(t)
 
     def _record(self, t: float) -> None:
-        correct, incorrect = self.database.score(self.objects.zones)
+        zones = self.objects.zones
+        correct, incorrect = self.database.score(zones)
         self.trace.record(t, correct, incorrect)
+        if self.all_known_once_s is None and correct:
+            known = self.database.known()
+            for o, z in enumerate(zones):
+                if z in known:
+                    self._known_once[o] = True
+            if all(self._known_once):
+                self.all_known_once_s = t
 
     def step(self) -> None:
         """Advance one control cycle."""
@@ -272,6 +285,7 @@ class Simulation:
             t_move, o = self._next
             _, new = self.objects.relocate(o)
             self._place(o, new)
+            self._known_once[o] = False
             self.events["relocation"] += 1
             self._record(t_move)
             self._next = next(self._relocations, None)
@@ -316,6 +330,7 @@ class Simulation:
         )
         events = dict(self.events)
         events.update({k: v for k, v in counted.items() if v})
+        extra["all_known_once_s"] = self.all_known_once_s
         extra["database_present"] = self.database_present
         extra["positioning"] = self.params.positioning
         return Outcome(
