@@ -17,7 +17,7 @@ from swarmmap.errors import SwarmmapError
 
 __all__ = ["main"]
 
-COMMANDS = ("run", "model")
+COMMANDS = ("run", "model", "view")
 
 
 def build_parser() -> Parser:

@@ -1,0 +1,114 @@
+"""``swarmmap view``: draw a sensor-backend run, a snapshot PNG or an animated GIF (headless).
+
+The run is the one ``swarmmap run --backend sensor`` with the same flags and seed would
+simulate (same spec, same streams); the drawing is :mod:`swarmmap.sensor.view`.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import sys
+import tempfile
+from pathlib import Path
+from typing import Any
+
+from swarmmap.cli.common import (
+    add_world_flags,
+    config_from_args,
+    nonnegative_int,
+    positive_float,
+    positive_int,
+)
+from swarmmap.errors import ConfigError, SwarmmapError
+from swarmmap.experiment import RunSpec, scenario_for, seed_sequence
+from swarmmap.scenario import Streams
+
+__all__ = ["add_parser", "main"]
+
+SUFFIXES = (".png", ".gif")
+
+
+def add_parser(sub: Any) -> None:
+    p = sub.add_parser(
+        "view", help="draw a sensor run (snapshot PNG or animated GIF)", description=__doc__
+    )
+    add_world_flags(p)
+    p.add_argument(
+        "--duration", type=positive_float, default=60.0, metavar="S", help="simulated seconds"
+    )
+    p.add_argument("--seed", type=nonnegative_int, default=0, metavar="S", help="root seed")
+    p.add_argument("--replica", type=nonnegative_int, default=0, metavar="I", help="replica I")
+    p.add_argument(
+        "--out", required=True, metavar="FILE", help="FILE.png (last instant) or FILE.gif"
+    )
+    p.add_argument(
+        "--every", type=positive_int, default=10, metavar="K", help="control cycles per frame"
+    )
+    p.add_argument(
+        "--trail", type=positive_float, default=10.0, metavar="S", help="trail length [s]"
+    )
+    p.add_argument("--fps", type=positive_int, default=10, metavar="F", help="GIF frame rate")
+    p.set_defaults(handler=main)
+
+
+def main(args: argparse.Namespace) -> int:
+    out = Path(args.out)
+    if out.suffix.lower() not in SUFFIXES:
+        raise ConfigError("--out", args.out, "a file name ending in .png or .gif")
+    config = config_from_args(args)
+    spec = RunSpec(
+        backend="sensor",
+        comm=args.comm,
+        arena=args.arena,
+        n_robots=args.robots,
+        n_objects=args.objects,
+        period_s=args.period,
+        duration_s=args.duration,
+        seed=args.seed,
+        replica=args.replica,
+        overrides=tuple(args.overrides),
+    )
+    scenario = scenario_for(spec, config)
+    try:
+        from swarmmap.sensor import Simulation
+        from swarmmap.sensor.view import Recorder, save_animation, save_snapshot
+    except ImportError as exc:
+        raise SwarmmapError(
+            f"swarmmap view needs the sensor backend ({exc.name} is not installed): "
+            "pip install 'swarmmap[sensor]'"
+        ) from None
+    recorder = Recorder(args.every)
+    sim = Simulation(scenario, Streams.from_seed_sequence(seed_sequence(spec)), observer=recorder)
+    sim.run()
+    out.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=f".{out.name}.", suffix=out.suffix, dir=out.parent)
+    os.close(fd)
+    umask = os.umask(0)
+    os.umask(umask)
+    os.chmod(tmp, 0o666 & ~umask)  # mkstemp's 0600 would make the picture private
+    try:
+        if out.suffix.lower() == ".gif":
+            save_animation(sim, recorder.frames, tmp, args.trail, args.fps)
+        else:
+            save_snapshot(sim, recorder.frames, tmp, args.trail)
+        os.replace(tmp, out)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+    summary = {
+        "out": str(out),
+        "frames": len(recorder.frames) if out.suffix.lower() == ".gif" else 1,
+        "simulated_s": sim.t,
+        "correct": sim.trace.correct[-1],
+        "incorrect": sim.trace.incorrect[-1],
+    }
+    if args.json:
+        sys.stdout.write(json.dumps(summary, sort_keys=True) + "\n")
+    else:
+        print(
+            f"wrote {out}: {summary['frames']} frame(s), {sim.t:.1f} s simulated, database "
+            f"{summary['correct']} correct / {summary['incorrect']} incorrect"
+        )
+    return 0
