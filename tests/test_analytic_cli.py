@@ -74,11 +74,19 @@ def test_infinite_mean_is_null(capsys):
     assert out["notes"]
 
 
-def test_human_output(capsys):
-    assert main([*BASE, "--period", "40", "--duration", "400"]) == 0
-    text = capsys.readouterr().out
-    assert "learning time: mean" in text
-    assert "mean over 400 s" in text
+@pytest.mark.parametrize(
+    ("extra", "needle"),
+    [
+        ([], "learning time: mean"),
+        (["--period", "40"], "mean over a long run"),
+        (["--period", "40", "--duration", "400"], "mean over 400 s"),
+        (["--period", "40", "--duration", "400", "--series"], "series: 401 samples"),
+        (["--robots", "1"], "mean infinite"),
+    ],
+)
+def test_human_output(extra, needle, capsys):
+    assert main([*BASE, *extra]) == 0
+    assert needle in capsys.readouterr().out
 
 
 @pytest.mark.parametrize(

@@ -125,8 +125,10 @@ def _print_human(out: dict[str, Any]) -> None:
     for note in out["notes"]:
         print(f"  note: {note}")
     if "mean_correct" in out:
-        over = {"stationary": "a long run", "run": "the run"}.get(
-            out["mean_over"], f"{out['duration_s']:g} s"
+        over = (
+            f"{out['duration_s']:g} s"
+            if out["mean_over"] == "duration"
+            else ("the run" if out["mean_over"] == "run" else "a long run")
         )
         inc = out["mean_incorrect"]
         print(
