@@ -3,6 +3,7 @@ against brute-force averages of the series, forgetting delays by hand, the phase
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
@@ -11,7 +12,7 @@ import pytest
 from swarmmap.analytic import dynamic_model, learning_time, object_learning_cdf
 from swarmmap.analytic.dynamic import (
     DynamicModel,
-    StepFunction,
+    GridFunction,
     forgetting_survival,
     relocations,
 )
@@ -30,18 +31,26 @@ def setup(cfg, name):
     return arena, primitives(arena, constants_from_config(cfg))
 
 
-def test_step_function_integrals():
-    g = StepFunction(np.array([0.0, 0.5, 0.75, 1.0]), 2.0, 1.0)
+def _cumulative(fine, vals):
+    return np.concatenate([[0.0], np.cumsum((vals[1:] + vals[:-1]) / 2 * np.diff(fine))])
+
+
+def test_grid_function_integrals():
+    g = GridFunction(np.array([0.0, 0.5, 0.75, 1.0]), 2.0, 1.0)
     x = np.array([0.0, 1.0, 3.0, 7.9, 8.0, 12.5])
+    np.testing.assert_allclose(g(np.array([1.0, 3.0, 6.0, 7.0, 9.0])), [0.25, 0.625, 1.0, 1, 1])
     fine = np.linspace(0, 12.5, 1_250_001)
-    vals = g(fine)
-    cum = np.concatenate([[0.0], np.cumsum((vals[1:] + vals[:-1]) / 2 * np.diff(fine))])
-    np.testing.assert_allclose(g.integral(x), np.interp(x, fine, cum), atol=1e-5)
-    cum2 = np.concatenate([[0.0], np.cumsum((cum[1:] + cum[:-1]) / 2 * np.diff(fine))])
-    np.testing.assert_allclose(g.double_integral(x), np.interp(x, fine, cum2), atol=1e-4)
-    # by hand: I(3) = 2*0 + 1*0.5; II(8) = int of the piecewise-linear I over [0, 8]
-    assert g.integral(3.0) == pytest.approx(0.5)
-    assert g.double_integral(8.0) == pytest.approx(0 + (0 + 1) + (1 + 2.5) + (2.5 + 4.5))
+    for f, i1, i2 in (
+        (g(fine), g.integral, g.double_integral),
+        (g.at_steps(np.floor(fine / 2.0 + 1e-12).astype(int)), g.step_integral,
+         g.step_double_integral),
+    ):  # fmt: skip
+        cum = _cumulative(fine, f)
+        np.testing.assert_allclose(i1(x), np.interp(x, fine, cum), atol=1e-5)
+        np.testing.assert_allclose(i2(x), np.interp(x, fine, _cumulative(fine, cum)), atol=1e-4)
+    # by hand: the step function holds 0, .5, .75, 1 for two seconds each
+    assert g.step_integral(3.0) == pytest.approx(0.5)
+    assert g.integral(2.0) == pytest.approx(0.5)  # linear from 0 to 0.5
 
 
 def test_relocations_match_the_environment(cfg):
@@ -56,13 +65,26 @@ def test_relocations_match_the_environment(cfg):
 
 
 def test_no_forgetting_counts_every_move():
-    """F = 1 (learned at once), R = 1 (never forgotten): incorrect = the number of moves so
-    far; averaged over the phases and a run of 10 P it is 5 per object."""
-    dm = DynamicModel(1.0, 10.0, 3, np.ones(20), np.ones(2), never_forgets=True)
+    """F = 1 (learned at once), R = 1 (never forgotten), no reoccupation: incorrect = the number
+    of moves so far; averaged over the phases and a run of 10 P it is 5 per object."""
+    dm = DynamicModel(1.0, 10.0, 3, math.inf, np.ones(20), np.ones(2), never_forgets=True)
     c, i = dm.mean_counts(100.0)
     assert c == pytest.approx(3.0)
-    assert i == pytest.approx(15.0, rel=1e-12)
+    assert i == pytest.approx(15.0, rel=2e-3)
     assert dm.mean_counts()[1] == math.inf
+
+
+def test_without_forgetting_every_free_zone_ends_up_known(cfg):
+    """``global_forgetting = none``: in the long run the database holds every usable zone, so
+    every object is correct and every free zone an incorrect location."""
+    arena, pr = setup(cfg, "square")
+    dm = dynamic_model(pr, arena, "global", 3, 4, 50.0, "consistent", global_forgetting="none")
+    c, i = dm.mean_counts()
+    assert c == pytest.approx(4.0)
+    assert i == pytest.approx(arena.zones.n_usable - 4)
+    c10, i10 = dm.mean_counts(500.0)
+    assert c10 < c
+    assert 0 < i10 < i
 
 
 @pytest.mark.parametrize(
@@ -74,26 +96,23 @@ def test_no_forgetting_counts_every_move():
     ],
 )
 def test_run_means_equal_phase_averaged_series(cfg, name, comm, n_robots, period, variant):
+    """The phase-averaged run means (a fluid mean field) against the mean over 120 phase
+    vectors (seed 3) of the exact time means given the phases: equal within the sampling
+    error (0.4 %, about 4 standard errors) without reoccupation, within 3 % with it (the fluid
+    ignores how periodic moves correlate); and given the phases, run_means is the time mean
+    of the series."""
     arena, pr = setup(cfg, name)
     dm = dynamic_model(pr, arena, comm, n_robots, arena.n_objects, period, variant)
     duration = 4.5 * period
-    c, i = dm.mean_counts(duration)
-    # brute force: midpoint rule over 400 phases, series on a fine time grid, trapezoid in time
-    phases = (np.arange(400) + 0.5) / 400 * period
-    times = np.linspace(0.0, duration, 4001)
-    cs, is_ = np.zeros_like(times), np.zeros_like(times)
-    for p in phases:
-        a, b = dm.series([p], times)
-        cs += a
-        is_ += b
-    cs, is_ = cs / len(phases), is_ / len(phases)
-    n = arena.n_objects
-    assert c == pytest.approx(n * np.trapezoid(cs, times) / duration, rel=2e-3)
-    assert i == pytest.approx(n * np.trapezoid(is_, times) / duration, rel=2e-3)
-    # and given the phases, run_means is the exact time mean of the series
-    ph = list(phases[::57][:n])
-    a, b = dm.series(ph, times)
-    rc, ri = dm.run_means(ph, duration)
+    rng = np.random.default_rng(3)
+    phases = rng.uniform(0.0, period, (120, arena.n_objects))
+    for model, tol in ((dataclasses.replace(dm, n_free=math.inf), 0.004), (dm, 0.03)):
+        fluid = model.mean_counts(duration)
+        sampled = np.mean([model.run_means(p, duration) for p in phases], axis=0)
+        np.testing.assert_allclose(fluid, sampled, rtol=tol)
+    times = np.linspace(0.0, duration, 20001)
+    a, b = dm.series(phases[0], times)
+    rc, ri = dm.run_means(phases[0], duration)
     assert rc == pytest.approx(np.trapezoid(a, times) / duration, rel=2e-3)
     assert ri == pytest.approx(np.trapezoid(b, times) / duration, rel=2e-3)
 
@@ -104,23 +123,32 @@ def test_stationary_is_the_long_run_limit(cfg):
     stat = dm.mean_counts()
     long = dm.mean_counts(40.0 * 5000)
     np.testing.assert_allclose(long, stat, rtol=1e-3)
-    # Little's law by hand: N_s F(P) (mean forgetting delay) / P
-    assert stat[1] == pytest.approx(4 * float(dm.F(40.0)) * dm.mean_forgetting_delay_s() / 40.0)
+    # without reoccupation, Little's law by hand: N_s F(P) (mean forgetting delay) / P
+    far = dataclasses.replace(dm, n_free=math.inf)
+    assert far.mean_counts()[1] == pytest.approx(
+        4 * float(dm.F(40.0)) * dm.mean_forgetting_delay_s() / 40.0, rel=1e-6
+    )
+    assert far.mean_counts()[0] == pytest.approx(4 * float(dm.F.integral(40.0)) / 40.0)
+    # reoccupation: a move into a zone the database still holds is correct at once
+    assert stat[0] > far.mean_counts()[0]
+    assert stat[1] < far.mean_counts()[1]
 
 
 def test_forgetting_delay_by_hand():
-    """One robot, one zone size: the database forgets at C + G steps, C the first crossing
-    (Geometric(a_z)) and G the wait for the next database meeting (Geometric(P_db)), so
-    sum_T R(T) = 1/a_z + 1/P_db; globally R is geometric with rate N_r a_z (1-P_s)^(N_s(N_r-1))."""
+    """One robot, one zone size: the database forgets in step C + G - 1, C the first crossing
+    (Geometric(a_z)) and G the meetings' count from that step on (Geometric(P_db), the same
+    step included), so sum_T R(T) = 1/a_z + 1/P_db - 1; globally R is geometric with rate
+    N_r a_z (1-P_s)^(N_s(N_r-1))."""
     pr = Primitives(p_s=0.01, p_r=0.04, p_db=0.05, p_c=0.3, step_s=1.0)
     r = forgetting_survival(pr, "local", 1, 4, [0.02, 0.02], 5000)
     assert r[0] == 1.0
+    assert r[1] == pytest.approx(1 - 0.02 * 0.05)
     assert np.all(np.diff(r) <= 0)
-    assert r.sum() == pytest.approx(1 / 0.02 + 1 / 0.05, rel=1e-9)
+    assert r.sum() == pytest.approx(1 / 0.02 + 1 / 0.05 - 1, rel=1e-9)
     g = forgetting_survival(pr, "global", 3, 4, [0.02], 5000, "broadcast")
     rate = 3 * 0.02 * 0.99 ** (4 * 2)
     assert g.sum() == pytest.approx(1 / rate, rel=1e-9)
-    assert np.all(forgetting_survival(pr, "global", 3, 4, [0.02], 50, "never") == 1.0)
+    assert np.all(forgetting_survival(pr, "global", 3, 4, [0.02], 50, "none") == 1.0)
 
 
 def test_single_object_cdf_as_printed_is_equation_1_with_one_object(cfg):

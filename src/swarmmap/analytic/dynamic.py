@@ -1,33 +1,36 @@
 """The dynamic extension: what the database knows when objects relocate every P seconds.
 
 The paper models only the static learning time; figures 5, 7 and 8 need the dynamic case.
-docs/model.md derives this in the framework of section 3; in short, per object j, relocated at
-r_j0 = phase_j and then every P seconds (``swarmmap.environment.Objects``):
+docs/model.md derives this in the framework of section 3. Object j moves at phase_j, then every
+P seconds (``swarmmap.environment.Objects``), to a zone drawn among the n free usable zones.
+Two functions of the number k of steps of opportunity carry the model:
 
-* **correct**: the object's current zone is known once the database has re-learned it. The
-  delay after a relocation is distributed as the single-object version of the model,
-  F(s) = P(database holds one given location s after it appeared)
-  (:func:`~swarmmap.analytic.model.object_learning_cdf`), so
-  E[correct_j(t)] = F(age_j(t)), age_j(t) the time since the object's last move (or since 0);
-* **incorrect**: the zone vacated at r_jk is counted if the database knew it then, with
-  probability F(stay), stay = r_j0 for the first move and P afterwards, and stays counted until
-  the database forgets it, with probability R(t - r_jk) of not yet having done so:
-  E[incorrect_j(t)] = sum_{k: r_jk <= t} F(stay_jk) R(t - r_jk).
+* F(k): the database holds a location k steps after the object arrived there; the single-object
+  version of the model (:func:`~swarmmap.analytic.model.object_learning_cdf`);
+* R(k): the database still holds a zone k steps after its object left. Local communication: a
+  robot crossing the zone (a_z = S_zone / A per step) marks it stale (rule 2) and the database
+  forgets at that robot's next meeting, equation (1)'s structure again, R_z = (1 - crossing pmf
+  convolved with P_see-database)^N_r, averaged over the usable zones. Global communication,
+  ``global_forgetting = "broadcast"`` (the event backend's ``event.global_forgetting``): the
+  robot broadcasts the stale entry, heard unless another robot broadcasts in that step, R
+  geometric with rate N_r a_z (1-P_s)^(N_s (N_r-1)); ``"none"``: R = 1, never forgotten.
 
-Forgetting, R. Local communication: a robot crossing the vacated zone (probability a_z = S_zone/A
-per step) finds no object and marks it stale (rule 2); the database forgets at its next meeting
-with such a robot (the merge takes the newer tau). Per robot this is equation (1)'s structure
-once more, a crossing-time pmf convolved with P_see-database, and R_z(s) = (1 - that)^N_r,
-averaged over the usable zones (where objects go). Global communication (no database meetings):
-``global_forgetting = "broadcast"`` (a robot that marks a zone stale broadcasts it like a
-sighting; the database hears it unless another robot broadcasts in that step) gives a geometric
-R with per-step rate N_r a_z (1-P_s)^(N_s (N_r-1)); ``"never"`` (only sightings are broadcast, as
-printed in section 2.3) keeps every vacated zone for ever, R = 1.
+Mean field, per object: the current zone was known on arrival with probability b (it may be a
+zone the database still wrongly holds), so E[correct_j] = 1 - (1 - F(age))(1 - b_j). Each move
+leaves a stale zone of mass pi = 1 - (1 - F(stay))(1 - b) that decays with R and loses 1/n of
+itself whenever an object moves in; a move picks a stale zone with probability u / n, u the
+total stale mass, which is E[incorrect]:
 
-Averaged over a run (a): with phases uniform on [0, P) and a run of duration D the time means
-have closed forms in the integrals I_F, II_F, I_R, II_R of the step functions F and R
-(:meth:`DynamicModel.mean_counts`); D = infinity gives the stationary values
-N_s I_F(P)/P and N_s F(P) I_R(inf)/P (Little's law).
+* given the phases (b), :meth:`DynamicModel.series` and :meth:`~DynamicModel.run_means` walk
+  the moves in time order, counting steps as the event backend does (a move at r takes effect
+  in step ceil(r / dx); the state at t includes step floor(t / dx));
+* averaged over uniform phases (a), :meth:`DynamicModel.mean_counts` solves the same mean field
+  with moves at the uniform density N_s / P (a delay equation, one period at a time, until it
+  settles), or its fixed point for an infinitely long run:
+  u = (N_s / P) J pi, pi = 1 - (1 - F(P))(1 - u / n), J = int R(s) theta(s) ds, and
+  correct = N_s (b + (1 - b) mean_[0,P) F), b = u / n. theta(s) is the chance that no object
+  moved into the zone within s. Seen from random offsets, k steps elapse in a time u with
+  E[F(k)] = F linearly interpolated at u / dx, so the means use the interpolants.
 """
 
 from __future__ import annotations
@@ -35,10 +38,11 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Literal
+from typing import Any, Literal
 
 import numpy as np
 from numpy.typing import NDArray
+from scipy.signal import fftconvolve
 
 from swarmmap.analytic import local
 from swarmmap.analytic.model import Comm, Exponent, Variant, object_learning_cdf
@@ -48,74 +52,116 @@ from swarmmap.geometry import Arena, Primitives
 __all__ = [
     "GLOBAL_FORGETTING",
     "DynamicModel",
-    "StepFunction",
+    "GridFunction",
     "dynamic_model",
     "forgetting_survival",
     "relocations",
 ]
 
-GLOBAL_FORGETTING = ("broadcast", "never")
-GlobalForgetting = Literal["broadcast", "never"]
-FloatArray = NDArray[np.float64]
+GLOBAL_FORGETTING = ("broadcast", "none")
+GlobalForgetting = Literal["broadcast", "none"]
+FloatArray = NDArray[Any]  # float64 arrays; Any keeps numpy's operator stubs quiet
 
 _NEGLIGIBLE = 1e-13  # R below this is taken as 0 (the tail of its integral is below 1e-10 s)
 _MAX_STEPS = 1 << 22
 
 
 @dataclass(frozen=True, eq=False)
-class StepFunction:
-    """g(x) = values[floor(x / dx)] for x >= 0, and ``after`` beyond the grid.
+class GridFunction:
+    """A function of the number of elapsed steps: ``values[k]`` after k steps, ``after`` beyond.
 
-    Holds the integrals I(x) = int_0^x g and II(x) = int_0^x I exactly (piecewise linear and
-    quadratic).
+    Seen from a random offset within a step, k steps of opportunity elapse in a time u with
+    E[g(k)] = the linear interpolation of the values at u / dx (docs/model.md), so the means
+    use :meth:`__call__` (linear in between) and its exact integrals; a run with known phases
+    uses the values themselves (:meth:`at_steps`).
     """
 
     values: FloatArray
     dx: float
     after: float
 
-    def _cells(self, x: FloatArray | float) -> tuple[FloatArray, FloatArray]:
-        k = np.floor(np.asarray(x, dtype=float) / self.dx + 1e-9)
-        return k, np.asarray(x, dtype=float) - k * self.dx
+    def at_steps(self, k: NDArray[np.int64]) -> FloatArray:
+        """g after k whole steps (k >= 0)."""
+        n = len(self.values)
+        k = np.asarray(k, dtype=np.int64)
+        return np.where(k < n, self.values[np.clip(k, 0, n - 1)], self.after)
+
+    def _cells(self, x: FloatArray | float) -> tuple[FloatArray, FloatArray, FloatArray]:
+        xa: FloatArray = np.maximum(np.asarray(x, dtype=float), 0.0)
+        k = np.floor(xa / self.dx + 1e-12)
+        return xa, k, xa - k * self.dx
+
+    def _ends(self, k: FloatArray) -> tuple[FloatArray, FloatArray]:
+        v = np.append(self.values, self.after)
+        n = len(self.values)
+        ki = np.minimum(k, n).astype(np.int64)
+        lo = v[ki]
+        hi = v[np.minimum(ki + 1, n)]
+        return lo, hi
 
     def __call__(self, x: FloatArray | float) -> FloatArray:
-        k, _ = self._cells(np.maximum(x, 0.0))
+        """The linear interpolant at time x (x >= 0), ``after`` beyond the last value."""
+        _, k, frac = self._cells(x)
+        lo, hi = self._ends(k)
+        return lo + (hi - lo) * frac / self.dx
+
+    def step_integral(self, x: FloatArray | float) -> FloatArray:
+        """int_0^x g[floor(u / dx)] du: the values held over whole steps, as seen from the
+        start of the run (t = 0 is a step boundary)."""
+        x, k, fr = self._cells(x)
         n = len(self.values)
-        idx = np.minimum(k, n - 1).astype(np.int64)
-        return np.where(k < n, self.values[idx], self.after)
+        c1 = np.concatenate([[0.0], np.cumsum(self.values) * self.dx])
+        ki = np.minimum(k, n).astype(np.int64)
+        v = np.append(self.values, self.after)
+        inside = c1[ki] + fr * v[ki]
+        return np.where(k < n, inside, c1[n] + (x - n * self.dx) * self.after)
+
+    def step_double_integral(self, x: FloatArray | float) -> FloatArray:
+        """int_0^x of :meth:`step_integral`."""
+        x, k, fr = self._cells(x)
+        n = len(self.values)
+        d = self.dx
+        c1 = np.concatenate([[0.0], np.cumsum(self.values) * d])
+        c2 = np.concatenate([[0.0], np.cumsum(c1[:-1] * d + self.values * d**2 / 2.0)])
+        ki = np.minimum(k, n).astype(np.int64)
+        v = np.append(self.values, self.after)
+        inside = c2[ki] + c1[ki] * fr + v[ki] * fr**2 / 2.0
+        rest = x - n * d
+        outside = c2[n] + c1[n] * rest + self.after * rest**2 / 2.0
+        return np.where(k < n, inside, outside)
 
     def _prefix(self) -> tuple[FloatArray, FloatArray]:
-        # c1[k] = I(k dx), c2[k] = II(k dx), k = 0..n
-        v = self.values
-        c1 = np.concatenate([[0.0], np.cumsum(v) * self.dx])
-        cell_ii = c1[:-1] * self.dx + v * self.dx**2 / 2.0
-        c2 = np.concatenate([[0.0], np.cumsum(cell_ii)])
+        # c1[k] = I(k dx), c2[k] = II(k dx) for k = 0..n (the last cell runs to ``after``)
+        v = np.append(self.values, self.after)
+        d = self.dx
+        cell1 = (v[:-1] + v[1:]) * d / 2.0
+        c1 = np.concatenate([[0.0], np.cumsum(cell1)])
+        cell2 = c1[:-1] * d + v[:-1] * d**2 / 2.0 + (v[1:] - v[:-1]) * d**2 / 6.0
+        c2 = np.concatenate([[0.0], np.cumsum(cell2)])
         return c1, c2
 
     def integral(self, x: FloatArray | float) -> FloatArray:
-        """I(x) = int_0^x g(u) du."""
-        x = np.maximum(np.asarray(x, dtype=float), 0.0)
+        """I(x) = int_0^x g(u) du, exactly."""
+        x, k, fr = self._cells(x)
         c1, _ = self._prefix()
         n = len(self.values)
-        k, frac = self._cells(x)
-        inside = k < n
-        ki = np.minimum(k, n - 1).astype(np.int64)
-        in_val = c1[ki] + frac * self.values[ki]
-        out_val = c1[n] + (x - n * self.dx) * self.after
-        return np.where(inside, in_val, out_val)
+        lo, hi = self._ends(k)
+        slope = (hi - lo) / self.dx
+        inside = c1[np.minimum(k, n).astype(np.int64)] + lo * fr + slope * fr**2 / 2.0
+        return np.where(k < n, inside, c1[n] + (x - n * self.dx) * self.after)
 
     def double_integral(self, x: FloatArray | float) -> FloatArray:
-        """II(x) = int_0^x I(u) du."""
-        x = np.maximum(np.asarray(x, dtype=float), 0.0)
+        """II(x) = int_0^x I(u) du, exactly."""
+        x, k, fr = self._cells(x)
         c1, c2 = self._prefix()
         n = len(self.values)
-        k, frac = self._cells(x)
-        inside = k < n
-        ki = np.minimum(k, n - 1).astype(np.int64)
-        in_val = c2[ki] + frac * c1[ki] + frac**2 * self.values[ki] / 2.0
+        ki = np.minimum(k, n).astype(np.int64)
+        lo, hi = self._ends(k)
+        slope = (hi - lo) / self.dx
+        inside = c2[ki] + c1[ki] * fr + lo * fr**2 / 2.0 + slope * fr**3 / 6.0
         rest = x - n * self.dx
-        out_val = c2[n] + rest * c1[n] + rest**2 * self.after / 2.0
-        return np.where(inside, in_val, out_val)
+        outside = c2[n] + c1[n] * rest + self.after * rest**2 / 2.0
+        return np.where(k < n, inside, outside)
 
 
 def relocations(phase_s: float, period_s: float, until_s: float) -> FloatArray:
@@ -136,7 +182,8 @@ def forgetting_survival(
     horizon: int,
     global_forgetting: GlobalForgetting = "broadcast",
 ) -> FloatArray:
-    """R(T), T = 0..horizon-1: the database still takes a vacated zone for occupied.
+    """R(T), T = 0..horizon-1: the database still takes a vacated zone for occupied after T
+    steps of opportunity (a crossing and a database meeting may fall in the same step).
 
     ``zone_rates`` are the per-step probabilities a_z = S_zone / A of crossing each zone an
     object may leave (one entry per usable zone); R is their average.
@@ -148,9 +195,11 @@ def forgetting_survival(
     for a_z, count in zip(rates, counts, strict=True):
         a_z = min(float(a_z), 1.0)
         if comm == "local":
-            crossed = -np.expm1(t[1:] * math.log1p(-a_z)) if a_z < 1 else np.ones(horizon - 1)
+            # equation (1)'s convolution with meetings in (t1, T + 1], i.e. [t1, T]
+            steps = np.arange(1, horizon + 1, dtype=float)
+            crossed = -np.expm1(steps * math.log1p(-a_z)) if a_z < 1 else np.ones(horizon)
             _, s_l = local.p_l_success(crossed, pr.p_db, normalised=False)
-            r = s_l**n_robots
+            r = s_l[1:] ** n_robots
         elif global_forgetting == "broadcast":
             rate = min(1.0, n_robots * a_z * (1.0 - pr.p_s) ** (n_objects * (n_robots - 1)))
             r = np.exp(t * math.log1p(-rate)) if rate < 1 else (t == 0).astype(float)
@@ -160,6 +209,16 @@ def forgetting_survival(
     return out / counts.sum()
 
 
+def _steps_of(t_s: FloatArray, step_s: float) -> NDArray[np.int64]:
+    """The step a time falls in, as the event backend counts it: floor(t / dx)."""
+    return np.floor(np.asarray(t_s, dtype=float) / step_s + 1e-9).astype(np.int64)
+
+
+def _first_step(r_s: FloatArray | float, step_s: float) -> NDArray[np.int64]:
+    """The first step after a move at r (the move happens at the start of step ceil(r / dx))."""
+    return np.maximum(1, np.ceil(np.asarray(r_s, dtype=float) / step_s - 1e-9)).astype(np.int64)
+
+
 @dataclass(frozen=True, eq=False)
 class DynamicModel:
     """F and R of one configuration, and what follows from them (module docstring).
@@ -167,101 +226,305 @@ class DynamicModel:
     Attributes
     ----------
     object_cdf
-        F on the step grid, long enough to cover one period.
+        F after k steps of opportunity, k = 0.., long enough to cover one period.
     forgetting
-        R on the step grid; taken as 0 beyond it (below 1e-13), or as 1 when ``never_forgets``.
+        R after k steps; 0 beyond the grid (it is below 1e-13 there), or 1 for ever when
+        ``never_forgets``.
+    n_free
+        Usable zones not holding an object, among which a moving object picks its new zone
+        (``inf``: reoccupation ignored; 0: objects cannot move).
     """
 
     step_s: float
     period_s: float
     n_objects: int
+    n_free: float
     object_cdf: FloatArray
     forgetting: FloatArray
     never_forgets: bool = False
 
     @property
-    def F(self) -> StepFunction:  # noqa: N802 - the paper-style name of the distribution
-        return StepFunction(self.object_cdf, self.step_s, float(self.object_cdf[-1]))
+    def F(self) -> GridFunction:  # noqa: N802 - the paper-style name of a distribution
+        return GridFunction(self.object_cdf, self.step_s, float(self.object_cdf[-1]))
 
     @property
-    def R(self) -> StepFunction:  # noqa: N802
-        return StepFunction(self.forgetting, self.step_s, 1.0 if self.never_forgets else 0.0)
+    def R(self) -> GridFunction:  # noqa: N802
+        return GridFunction(self.forgetting, self.step_s, 1.0 if self.never_forgets else 0.0)
+
+    @property
+    def _inv_free(self) -> float:
+        return 0.0 if math.isinf(self.n_free) else 1.0 / self.n_free
+
+    # -- reoccupation -------------------------------------------------------------------------
+
+    def _psi(self, s: FloatArray) -> FloatArray:
+        """rho^(k N_s) (1 - u / (n P))^N_s at s = k P + u, rho = 1 - 1/n (see :meth:`theta`)."""
+        P, n_obj, inv = self.period_s, self.n_objects, self._inv_free
+        s = np.asarray(s, dtype=float)
+        finite = np.isfinite(s)
+        s = np.where(finite, s, 0.0)
+        k = np.floor(s / P + 1e-12)
+        u = s - k * P
+        return np.where(finite, (1.0 - inv) ** (k * n_obj) * (1.0 - u * inv / P) ** n_obj, 0.0)
+
+    def theta(self, s: FloatArray) -> FloatArray:
+        """E over the phases of the probability that no object has moved into a vacated zone
+        within s: each move picks one of the n free zones, the other N_s - 1 objects move at
+        independent uniform times once per period and the mover itself after P, 2P, ..."""
+        P, n_obj, inv = self.period_s, self.n_objects, self._inv_free
+        s = np.asarray(s, dtype=float)
+        k = np.floor(s / P + 1e-12)
+        u = s - k * P
+        return (1.0 - inv) ** (k * n_obj) * (1.0 - u * inv / P) ** (n_obj - 1)
+
+    def _theta_integral(self, a: FloatArray, b: FloatArray) -> FloatArray:
+        """int_a^b theta = (n P / N_s) (psi(a) - psi(b))."""
+        if self._inv_free == 0.0:
+            return np.asarray(b, dtype=float) - np.asarray(a, dtype=float)
+        return self.n_free * self.period_s / self.n_objects * (self._psi(a) - self._psi(b))
+
+    def _kernel_integral(self) -> float:
+        """J = int_0^inf R(s) theta(s) ds: a vacated zone's mean time as an incorrect one."""
+        R = self.R
+        n = len(self.forgetting)
+        edges = np.arange(n + 1) * self.step_s
+        # R is linear on each cell; theta smooth: Simpson on each cell (error ~ (dx/P)^4)
+        lo, hi = edges[:-1], edges[1:]
+        mid = (lo + hi) / 2.0
+        j = float(
+            np.sum(
+                (hi - lo)
+                / 6.0
+                * (R(lo) * self.theta(lo) + 4 * R(mid) * self.theta(mid) + R(hi) * self.theta(hi))
+            )
+        )
+        if self.never_forgets:
+            j += (
+                float(self._theta_integral(np.array(edges[-1]), np.array(np.inf)))
+                if (self._inv_free > 0)
+                else math.inf
+            )
+        return j
 
     def mean_forgetting_delay_s(self) -> float:
-        """int_0^inf R(s) ds, the mean time a known vacated zone stays counted [s]."""
+        """int_0^inf R(s) ds, the mean time a known vacated zone stays counted if no object
+        moves into it [s]."""
         if self.never_forgets:
             return math.inf
-        return float(self.forgetting.sum() * self.step_s)
+        return float(self.R.integral(len(self.forgetting) * self.step_s))
+
+    # -- averaged over a run (a) ------------------------------------------------------------
 
     def mean_counts(self, duration_s: float | None = None) -> tuple[float, float]:
-        """Expected time means of (correct, incorrect) over a run, phases uniform in [0, P).
+        """Expected time means of (correct, incorrect), phases uniform in [0, P).
 
-        ``duration_s=None`` is the stationary (infinitely long run) value.
+        ``duration_s=None``: the stationary values (an infinitely long run); otherwise over a
+        run of that length started with nothing known.
         """
-        P, F, R = self.period_s, self.F, self.R
-        f_p = float(F(P))
+        if self.n_free <= 0:
+            return self._static_means(duration_s)
         if duration_s is None:
-            correct = float(F.integral(P)) / P
-            delay = self.mean_forgetting_delay_s()
-            incorrect = f_p * delay / P if math.isfinite(delay) else math.inf
-            return self.n_objects * correct, self.n_objects * incorrect
-        D = float(duration_s)
+            return self._stationary()
+        return self._fluid(float(duration_s))
+
+    def _static_means(self, duration_s: float | None) -> tuple[float, float]:
+        if duration_s is None:
+            return self.n_objects * float(self.F.after), 0.0
+        return self.n_objects * float(self.F.integral(duration_s)) / duration_s, 0.0
+
+    def _stationary(self) -> tuple[float, float]:
+        """The fixed point: stale mass u = (N_s / P) J pi with pi = 1 - (1 - F(P))(1 - u/n)."""
+        P, n_obj, inv = self.period_s, self.n_objects, self._inv_free
+        f_p = float(self.F(P))
+        f_bar = float(self.F.integral(P)) / P
+        j = self._kernel_integral()
+        if math.isinf(j):
+            return n_obj * f_bar, math.inf
+        a = n_obj * j / P
+        denom = 1.0 - a * (1.0 - f_p) * inv
+        u = a * f_p / denom if denom > 0 else (self.n_free if f_p > 0 else 0.0)
+        b = u * inv
+        return n_obj * (b + (1.0 - b) * f_bar), u
+
+    def _fluid(self, D: float) -> tuple[float, float]:
+        """Phase-averaged mean field over a run of length D, on cells of P / M (M >= 64).
+
+        Moves happen at the uniform density N_s / P; a move at r vacates a zone known with
+        probability pi(r) = F(r) (first stay, nothing known at the start) or
+        1 - (1 - F(P))(1 - u(r - P)/n), and that zone stays counted with R(s) theta(s). The
+        delay P makes it explicit, one period at a time; once a period repeats the one before
+        to 1e-12 the rest of the run is that steady state.
+        """
+        P, n_obj, inv, dx = self.period_s, self.n_objects, self._inv_free, self.step_s
+        m = int(min(4096, max(64, math.ceil(P / dx))))
+        cell = P / m
+        n_cells = math.ceil(D / cell - 1e-9)
+        F, R = self.F, self.R
+        # kernel: the mean over a move uniform in one cell and a time uniform in a later one
+        if self.never_forgets:  # theta falls by (1 - 1/n)^N_s a period: cut below 1e-16
+            if 0 < inv < 1:
+                periods = math.log(1e-16) / (n_obj * math.log1p(-inv))
+                span = min(n_cells, math.ceil((periods + 1) * m))
+            else:  # inv = 1: one move empties it; inv = 0: nothing ever does
+                span = min(n_cells, 2 * m) if inv == 1 else n_cells
+        else:
+            span = min(n_cells, math.ceil(len(self.forgetting) * dx / cell) + 2)
+        # lag l: s = (l + x - y) cell with x, y uniform in a cell, on a k x k grid (R has kinks
+        # on the step grid: finer; theta alone is smooth)
+        k_sub = 8 if self.never_forgets else 32
+        sub = (np.arange(k_sub) + 0.5) / k_sub
+        kern = np.zeros(span)
+        for xi in sub:  # one row of the grid at a time keeps the memory at k * span
+            lag = np.arange(span)[:, None] + xi - sub[None, :]
+            s_lag = np.maximum(lag * cell, 0.0)
+            kern += np.where(lag >= 0, R(s_lag) * self.theta(s_lag), 0.0).mean(axis=1)
+        kern /= len(sub)
+        # the first stay starts at t = 0, a step boundary: whole steps (floor), not interpolated
+        edges = np.arange(m + 1) * cell
+        f_first = np.diff(F.step_integral(edges)) / cell
+        f_p = float(F(P))
+        u = np.zeros(n_cells)
+        rate = n_obj / m  # moves per cell
+        steady: tuple[int, float] | None = None
+        for start in range(0, n_cells, m):
+            stop = min(start + m, n_cells)
+            if start == 0:
+                pi = f_first[:stop]
+            else:
+                pi = 1.0 - (1.0 - f_p) * (1.0 - u[start - m : stop - m] * inv)
+            add = fftconvolve(pi, kern) if span > 256 else np.convolve(pi, kern)
+            end = min(n_cells, start + len(add))
+            u[start:end] += rate * add[: end - start]
+            if start >= 3 * m and stop - start == m:
+                prev = u[start - m : start]
+                if np.max(np.abs(u[start:stop] - prev)) < 1e-12 * max(1.0, float(prev.max())):
+                    steady = (stop, float(u[start:stop].mean()))
+                    break
+        # incorrect: the time mean of u; correct: closed forms plus the reoccupation term
+        stop = n_cells if steady is None else steady[0]
+        u_int_at = np.concatenate([[0.0], np.cumsum(u[:stop]) * cell])
+        u_end = stop * cell
+        grid = np.arange(stop + 1) * cell
+
+        def u_integral(x: FloatArray | float) -> FloatArray:
+            x = np.asarray(x, dtype=float)
+            inside = np.interp(x, grid, u_int_at)
+            if steady is None:
+                return inside
+            return np.where(x <= u_end, inside, u_int_at[-1] + (x - u_end) * steady[1])
+
+        incorrect = float(u_integral(D)) / D
         X = min(D, P)
-        i_f = float(F.integral(X))
-        correct = i_f - X * i_f / P + 2.0 * float(F.double_integral(X)) / P
-        correct += max(D - P, 0.0) * float(F.integral(P)) / P
-        incorrect = self._first_zone(D, X) / P + f_p / P * float(R.double_integral(max(D - P, 0)))
-        return self.n_objects * correct / D, self.n_objects * incorrect / D
+        # term1: the object not yet moved, P(phase > t) F(t), F counted from t = 0 (floor)
+        i_f = float(F.step_integral(X))
+        term1 = (P * i_f - X * i_f + float(F.step_double_integral(X))) / P
+        term2 = (float(F.double_integral(X)) + max(D - P, 0.0) * float(F.integral(P))) / P
+        term3 = 0.0
+        if inv > 0:
+            ages = (np.arange(math.ceil(X / cell - 1e-9)) + 0.5) * cell
+            ages = ages[ages < X]
+            one_minus_f = 1.0 - F(ages)
+            term3 = float(np.sum(one_minus_f * u_integral(D - ages)) * cell) * inv / P
+        return n_obj * (term1 + term2 + term3) / D, incorrect
 
-    def _first_zone(self, D: float, X: float) -> float:
-        """int_0^X F(phi) I_R(D - phi) dphi, exactly: F is constant and I_R linear between the
-        merged breakpoints k dx and D - j dx."""
-        dx = self.step_s
-        j = np.arange(math.ceil((D - X) / dx - 1e-9), math.floor(D / dx + 1e-9) + 1)
-        pts = np.concatenate([np.arange(0.0, X, dx), D - j * dx, [0.0, X]])
-        pts = np.unique(pts[(pts >= 0.0) & (pts <= X)])
-        if len(pts) < 2:
-            return 0.0
-        lo, hi = pts[:-1], pts[1:]
-        f_mid = self.F((lo + hi) / 2.0)
-        i_r = self.R.integral
-        return float(np.sum((hi - lo) * f_mid * (i_r(D - lo) + i_r(D - hi)) / 2.0))
+    # -- given the phases (b) ---------------------------------------------------------------
 
-    def run_means(self, phases_s: Sequence[float], duration_s: float) -> tuple[float, float]:
-        """Exact time means of the expected (correct, incorrect) over [0, duration_s] given each
-        object's phase: sums of I_F over the stays and of F(stay) I_R(D - r) over the moves."""
-        D = float(duration_s)
-        c_int = i_int = 0.0
-        for phase in phases_s:
-            moves = relocations(float(phase), self.period_s, D)
-            edges = np.concatenate([[0.0], moves, [D]])
-            c_int += float(np.sum(self.F.integral(np.diff(edges))))
-            stays = np.diff(moves, prepend=0.0)
-            i_int += float(np.sum(self.F(stays) * self.R.integral(D - moves))) if moves.size else 0
-        return c_int / D, i_int / D
+    def _walk(self, phases_s: Sequence[float], until_s: float):  # type: ignore[no-untyped-def]
+        """The moves in time order with the mean-field state just after each (module
+        docstring): yields (time, arrival times, knowns-at-arrival, stale zones) where stale
+        zones are (move time, mass) pairs."""
+        moves = sorted(
+            (float(t), j)
+            for j, p in enumerate(phases_s)
+            for t in relocations(float(p), self.period_s, until_s)
+        )
+        n_obj = len(phases_s)
+        arrive = np.zeros(n_obj)
+        known = np.zeros(n_obj)
+        stale_t: list[float] = []
+        stale_m: list[float] = []
+        F, R, dx, inv = self.F, self.R, self.step_s, self._inv_free
+        yield 0.0, arrive.copy(), known.copy(), (np.array(stale_t), np.array(stale_m))
+        if self.n_free <= 0:
+            return
+        for r, j in moves:
+            k_r = int(_first_step(r, dx))
+            before = k_r - int(_first_step(arrive[j], dx))  # steps spent in the old zone
+            pi = 1.0 - (1.0 - float(F.at_steps(np.array(before)))) * (1.0 - known[j])
+            if stale_t:
+                st = np.array(stale_t)
+                mass = np.array(stale_m) * R.at_steps(k_r - _first_step(st, dx))
+                u = float(mass.sum())
+                keep = mass > 1e-15  # forgotten, or taken by other objects
+                stale_t = [t for t, k in zip(stale_t, keep, strict=True) if k]
+                stale_m = [w * (1.0 - inv) for w, k in zip(stale_m, keep, strict=True) if k]
+            else:
+                u = 0.0
+            known[j] = u * inv
+            arrive[j] = r
+            stale_t.append(r)
+            stale_m.append(pi)
+            yield r, arrive.copy(), known.copy(), (np.array(stale_t), np.array(stale_m))
 
     def series(
         self, phases_s: Sequence[float], times_s: Sequence[float] | FloatArray
     ) -> tuple[FloatArray, FloatArray]:
-        """Expected (correct, incorrect) at ``times_s`` given each object's phase (b)."""
+        """Expected (correct, incorrect) at ``times_s`` given each object's first move (b).
+
+        Steps are counted as the event backend counts them: a move at r takes effect in step
+        ceil(r/dx), and the state at time t includes every step up to floor(t/dx).
+        """
         t = np.asarray(times_s, dtype=float)
         correct = np.zeros_like(t)
         incorrect = np.zeros_like(t)
-        F, R = self.F, self.R
-        span = np.inf if self.never_forgets else len(self.forgetting) * self.step_s
-        end = float(t.max()) if t.size else 0.0
-        for phase in phases_s:
-            moves = relocations(float(phase), self.period_s, end)
-            k = np.searchsorted(moves, t, side="right")  # moves done by time t
-            last = np.where(k > 0, moves[np.maximum(k - 1, 0)], 0.0) if moves.size else 0.0
-            correct += F(t - last)
-            stays = np.diff(moves, prepend=0.0)
-            for r_k, stay in zip(moves, stays, strict=True):
-                lo = np.searchsorted(t, r_k, side="left")
-                hi = np.searchsorted(t, r_k + span, side="right") if math.isfinite(span) else None
-                seg = slice(lo, hi)
-                incorrect[seg] += float(F(stay)) * R(t[seg] - r_k)
+        if t.size == 0:
+            return correct, incorrect
+        F, R, dx = self.F, self.R, self.step_s
+        k_t = _steps_of(t, dx)
+        states = list(self._walk(phases_s, float(t.max())))
+        for i, (r, arrive, known, (st, sm)) in enumerate(states):
+            end = states[i + 1][0] if i + 1 < len(states) else np.inf
+            sel = (t >= r) & (t < end) if i else (t < end)
+            if not sel.any():
+                continue
+            kt = k_t[sel][:, None]
+            steps = np.maximum(kt - _first_step(arrive, dx)[None, :] + 1, 0)
+            if self.n_free <= 0:
+                steps = kt.repeat(len(arrive), axis=1)
+            f = F.at_steps(steps)
+            correct[sel] = np.sum(1.0 - (1.0 - f) * (1.0 - known[None, :]), axis=1)
+            if st.size:
+                rs = np.maximum(kt - _first_step(st, dx)[None, :] + 1, 0)
+                incorrect[sel] = np.sum(sm[None, :] * R.at_steps(rs), axis=1)
         return correct, incorrect
+
+    def run_means(self, phases_s: Sequence[float], duration_s: float) -> tuple[float, float]:
+        """Time means of :meth:`series` over [0, duration_s], exactly: the counts change only
+        at step boundaries and at the moves."""
+        D = float(duration_s)
+        dx = self.step_s
+        states = list(self._walk(phases_s, D))
+        bounds = [s[0] for s in states] + [D]
+        c_int = i_int = 0.0
+        for i, (_, arrive, known, (st, sm)) in enumerate(states):
+            lo, hi = bounds[i], bounds[i + 1]
+            if hi <= lo:
+                continue
+            # cut [lo, hi) at step boundaries; on each piece the step count is constant
+            k0, k1 = int(_steps_of(np.array(lo), dx)), int(_steps_of(np.array(hi), dx))
+            ks = np.arange(k0, k1 + 1)
+            left = np.maximum(ks * dx, lo)
+            right = np.minimum((ks + 1) * dx, hi)
+            width = np.maximum(right - left, 0.0)
+            steps = np.maximum(ks[:, None] - _first_step(arrive, dx)[None, :] + 1, 0)
+            if self.n_free <= 0:
+                steps = np.repeat(ks[:, None], len(arrive), axis=1)
+            f = self.F.at_steps(steps)
+            c_int += float(np.sum(width[:, None] * (1.0 - (1.0 - f) * (1.0 - known[None, :]))))
+            if st.size:
+                rs = np.maximum(ks[:, None] - _first_step(st, dx)[None, :] + 1, 0)
+                i_int += float(np.sum(width[:, None] * sm[None, :] * self.R.at_steps(rs)))
+        return c_int / D, i_int / D
 
 
 def dynamic_model(
@@ -279,18 +542,21 @@ def dynamic_model(
     under every variant, since the paper has no model of forgetting."""
     if global_forgetting not in GLOBAL_FORGETTING:
         raise ConfigError(
-            "global_forgetting", global_forgetting, "one of " + ", ".join(GLOBAL_FORGETTING)
+            "event.global_forgetting", global_forgetting, "one of " + ", ".join(GLOBAL_FORGETTING)
         )
     if not (math.isfinite(period_s) and period_s > 0):
         raise ConfigError("--period", period_s, "a finite number of seconds > 0")
     pr = primitives
-    k_period = math.floor(period_s / pr.step_s + 1e-9) + 2
-    if k_period > _MAX_STEPS:
-        raise ConfigError("--period", period_s, f"at most {_MAX_STEPS * pr.step_s:.3g} s")
-    f = object_learning_cdf(pr, comm, n_robots, n_objects, variant, k_period, exponent)
     zones = arena.zones
+    n_free = zones.n_usable - n_objects
+    k_grid = math.floor(period_s / pr.step_s + 1e-9) + 2
+    if n_free <= 0:  # objects cannot move: F must reach its limit
+        k_grid = max(k_grid, 4096)
+    if k_grid > _MAX_STEPS:
+        raise ConfigError("--period", period_s, f"at most {_MAX_STEPS * pr.step_s:.3g} s")
+    f = object_learning_cdf(pr, comm, n_robots, n_objects, variant, k_grid, exponent)
     rates = zones.areas_m2[zones.usable] / arena.area_m2
-    never = comm == "global" and global_forgetting == "never"
+    never = comm == "global" and global_forgetting == "none"
     if never:
         r = np.ones(2)
     else:
@@ -301,4 +567,4 @@ def dynamic_model(
                 break
             h *= 2
         r = r[: int(np.searchsorted(-r, -_NEGLIGIBLE)) + 1]
-    return DynamicModel(pr.step_s, float(period_s), n_objects, f, r, never)
+    return DynamicModel(pr.step_s, float(period_s), n_objects, float(n_free), f, r, never)
