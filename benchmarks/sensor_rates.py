@@ -10,6 +10,10 @@ chance of passing over the patch when crossing its zone, odometry error, and the
 times of separate static runs until learned (the database knowing every object at once, and
 every object known at least once). ``--set`` passes config overrides (e.g.
 ``sensor.exploration.turn=side``) to every run.
+
+``--event`` instead feeds the rates measured in 10 static sensor runs (small arena, local, 5
+robots) to 40 event-backend runs, for root seeds 1, 2, 3, and prints both mean learning times:
+the measurement behind tests/test_sensor_calibration.py (which runs seed 2).
 """
 
 from __future__ import annotations
@@ -29,12 +33,45 @@ CONFIGS = [
 ]
 
 
+def event_consistency(overrides: list[str]) -> None:
+    """Sensor-measured rates fed to the event backend: mean learning times side by side."""
+    cfg = load_config(overrides=overrides)
+    print("small arena, local, 5 robots, static: 10 sensor runs, 40 event runs fed their rates")
+    for seed in (1, 2, 3):
+        sensor = [
+            run(RunSpec("sensor", "local", "small", 5, seed=seed, replica=i), cfg)
+            for i in range(10)
+        ]
+        pooled: dict[str, list[float]] = {}
+        for r in sensor:
+            for k, (c, e) in r["extra"]["rate_counts"].items():
+                acc = pooled.setdefault(k, [0.0, 0.0])
+                acc[0] += c
+                acc[1] += e
+        rates = [f"model.rates.{k}={c / e!r}" for k, (c, e) in sorted(pooled.items())]
+        ev_cfg = load_config(overrides=overrides + rates)
+        event = [
+            run(RunSpec("event", "local", "small", 5, seed=seed + 100, replica=i), ev_cfg)
+            for i in range(40)
+        ]
+        t_s = np.mean([r["learning_time_s"] for r in sensor])
+        t_e = np.mean([r["learning_time_s"] for r in event])
+        fed = ", ".join(f"{k} {c / e:.4f}" for k, (c, e) in sorted(pooled.items()))
+        print(
+            f"  seed {seed}: sensor {t_s:.0f} s, event {t_e:.0f} s, ratio {t_e / t_s:.2f} ({fed})"
+        )
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--runs", type=int, default=5)
     ap.add_argument("--seconds", type=float, default=600.0)
     ap.add_argument("--set", action="append", default=[], dest="overrides")
+    ap.add_argument("--event", action="store_true", help="the event-backend consistency check")
     args = ap.parse_args()
+    if args.event:
+        event_consistency(args.overrides)
+        return
     cfg = load_config(overrides=args.overrides)
     print(f"{args.runs} runs x {args.seconds:.0f} s per configuration, pooled; {args.overrides}")
     for comm, arena, n in CONFIGS:
