@@ -5,20 +5,22 @@ profile: smoke
 seed: 7
 backends: [analytic, event, sensor]
 
+pipeline:
+  split_replicas: []          # tiny runs: every replica of a point in one job
+
 figures:
-  sensor_duration_s: 300
-  fig4: {small_robots: [1, 2, 4], big_robots: [2, 4], runs: 2, duration_s: null}
+  sensor_duration_s: 200
+  fig4: {small_robots: [1, 4], big_robots: [4], runs: 2, duration_s: null}
   fig5:
     small_robots: [2]
-    small_periods_s: [8, 40, 120]
+    small_periods_s: [8, 120]
     big_robots: [4]
-    big_periods_s: [28, 140]
+    big_periods_s: [140]
     runs: 2
     duration_periods: 3
     series_small_robots: 2
     series_big_robots: 4
     series_duration_periods: 2
-    series_runs: 1
-  fig6: {robots: [1, 2, 4], runs: 2, duration_s: null}
-  fig7: {robots: [1, 2], periods_s: [50, 200], changes: 2, runs: 2}
-  fig8: {robots: [1, 2, 4], period_s: 100, changes: 2, runs: 2}
+  fig6: {robots: [1, 4], runs: 2, duration_s: null}
+  fig7: {robots: [1, 2], periods_s: [50, 100], changes: 2, runs: 2}
+  fig8: {robots: [1, 2], period_s: 100, changes: 2, runs: 2}   # figure 7's runs at P = 100 s

@@ -66,7 +66,7 @@ def test_seed_is_shared_across_backends_and_durations(paper):
         for s in fig.sims:
             by_point.setdefault((s.comm, s.arena, s.n_robots, s.period_s), set()).add(s.seed)
         for a in fig.analytic:
-            if a.series_duration_s is not None:
+            if a.series:
                 by_point.setdefault((a.comm, a.arena, a.n_robots, a.period_s), set()).add(a.seed)
     assert all(len(seeds) == 1 for seeds in by_point.values())
     assert len({next(iter(s)) for s in by_point.values()}) == len(by_point)
@@ -145,3 +145,15 @@ def test_layout_and_report_path(capsys):
     assert capsys.readouterr().out.strip() == "results/smoke/report.html"
     assert _main(["report", "/nonexistent.yaml"]) == 2
     assert "--config" in capsys.readouterr().err
+
+
+def test_run_configs_hold_only_what_changes_a_run(smoke):
+    event = sweeps.run_config(smoke, "event")
+    sensor = sweeps.run_config(smoke, "sensor")
+    assert "figures" not in event
+    assert "comparison" not in event
+    assert "sensor" not in event
+    assert "event" not in sensor
+    assert sweeps.run_config(smoke, "analytic")["event"] == smoke["event"]
+    changed = load_config(ROOT / "config" / "smoke.yaml", ["figures.fig4.runs=5"])
+    assert sweeps.run_config(changed, "event") == event

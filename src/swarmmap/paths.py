@@ -10,12 +10,15 @@ Makefile's ``reproduce`` target uses it).
 
 from __future__ import annotations
 
+import contextlib
+import os
 import sys
-from collections.abc import Mapping
+import traceback
+from collections.abc import Iterator, Mapping
 from dataclasses import dataclass
 from typing import Any
 
-__all__ = ["FIGURES", "Layout", "layout_for"]
+__all__ = ["FIGURES", "Layout", "job_log", "layout_for", "put_cli_on_path"]
 
 FIGURES = ("fig4", "fig5", "fig6", "fig7", "fig8")
 
@@ -36,9 +39,9 @@ class Layout:
         """The whole validated config, defaults filled in (written beside the results)."""
         return f"{self.root}/config.resolved.yaml"
 
-    def run_config(self) -> str:
-        """The config sections a run or an analytic evaluation depends on (not the sweeps)."""
-        return f"{self.root}/config.runs.yaml"
+    def run_config(self, backend: str) -> str:
+        """The config sections a backend's runs depend on (not the sweeps, not the others')."""
+        return f"{self.root}/config.{backend}.yaml"
 
     def run(self, backend: str, key: str) -> str:
         """A simulated run point's result (one batch, or one replica)."""
@@ -78,6 +81,30 @@ class Layout:
 def layout_for(config: Mapping[str, Any]) -> Layout:
     """The layout of a validated config's profile."""
     return Layout(f"results/{config['profile']}")
+
+
+@contextlib.contextmanager
+def job_log(path: str) -> Iterator[None]:
+    """Send a job's stderr, and the traceback of anything it raises, to its log file."""
+    with open(path, "w") as log, contextlib.redirect_stderr(log):
+        try:
+            yield
+        except BaseException:
+            traceback.print_exc(file=log)
+            raise
+
+
+def put_cli_on_path() -> None:
+    """Put this interpreter's scripts folder (its ``swarmmap`` command) first on ``PATH``.
+
+    The rules call ``swarmmap``; Snakemake started as ``.venv/bin/snakemake`` from an
+    unactivated shell would not find it. Shell jobs inherit the variable; a job under
+    ``--software-deployment-method conda`` puts its environment's folder before it.
+    """
+    scripts = os.path.dirname(sys.executable)
+    path = os.environ.get("PATH", "")
+    if path.split(os.pathsep)[:1] != [scripts]:
+        os.environ["PATH"] = os.pathsep.join([scripts, path]) if path else scripts
 
 
 def _main(argv: list[str]) -> int:

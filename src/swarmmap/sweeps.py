@@ -23,7 +23,7 @@ from swarmmap.experiment import derive_seed
 __all__ = [
     "BACKEND_ORDER",
     "KEY_PATTERN",
-    "RUN_SECTIONS_EXCLUDED",
+    "RUN_SECTIONS",
     "AnalyticPoint",
     "FigurePlan",
     "Panel",
@@ -45,8 +45,14 @@ KEY_PATTERN = (
     r"[a-z_]+/[a-z]+-[a-z]+/n[0-9][0-9][0-9]+-[A-Za-z0-9._-]+?"
     r"(-r[0-9]+|/replica[0-9][0-9][0-9][0-9]+)"
 )
-# Config sections that only steer the pipeline: a change to them never changes a run's output.
-RUN_SECTIONS_EXCLUDED = ("profile", "seed", "backends", "figures", "pipeline", "comparison")
+# The config sections a run's (or the model's) output can depend on, by backend. Everything else
+# steers a pipeline (sweeps, thresholds, the extensions' studies): editing it reruns no run. A
+# new section that changes what a backend computes must be named here.
+RUN_SECTIONS = {
+    "analytic": ("model", "arenas", "run", "event"),  # event.global_forgetting: the database
+    "event": ("model", "arenas", "run", "event"),
+    "sensor": ("model", "arenas", "run", "sensor"),
+}
 
 Kind = Literal["learning_time", "means", "series"]
 
@@ -164,8 +170,10 @@ class AnalyticPoint:
 
     ``variant`` is the table's label (``as_printed``, ``consistent``, or ``as_printed_ps1.2``
     for the paper's fit of figure 6); ``model_variant`` is the equations' variant evaluated.
-    A ``series_duration_s`` asks for the expected counts along a run with the object phases
-    of seed ``seed`` (the simulated run at the same point has the same seed).
+    With ``period_s``, ``duration_s`` makes the means those over a run of that length started
+    empty, as the simulated runs are (None: the stationary means); ``series`` asks for the
+    expected counts along that run with the object phases of seed ``seed`` (the simulated run
+    at the same point has the same seed).
     """
 
     variant: str
@@ -174,7 +182,8 @@ class AnalyticPoint:
     arena: str
     n_robots: int
     period_s: float | None
-    series_duration_s: float | None = None
+    duration_s: float | None = None
+    series: bool = False
     seed: int = 0
     overrides: tuple[str, ...] = ()
 
@@ -184,9 +193,10 @@ class AnalyticPoint:
         args += ["--robots", str(self.n_robots), "--variant", self.model_variant]
         if self.period_s is not None:
             args += ["--period", repr(float(self.period_s))]
-        if self.series_duration_s is not None:
-            args += ["--series", "--duration", repr(float(self.series_duration_s))]
-            args += ["--seed", str(self.seed)]
+        if self.duration_s is not None:
+            args += ["--duration", repr(float(self.duration_s))]
+        if self.series:
+            args += ["--series", "--seed", str(self.seed)]
         for o in self.overrides:
             args += ["--set", o]
         return [*args, "--json"]
@@ -252,16 +262,22 @@ def available_backends(requested: Iterable[str]) -> tuple[list[str], list[str]]:
             )
             continue
         module = modules.get(name, "swarmmap.sensor")
-        if importlib.util.find_spec(module) is None:
+        spec = importlib.util.find_spec(module)
+        if spec is None or spec.origin is None:  # absent, or a bare folder (work in progress)
             skipped.append(f"swarmmap: backend {name} skipped: {module} is not in this install")
             continue
         ok.append(name)
     return ok, skipped
 
 
-def run_config(config: Mapping[str, Any]) -> dict[str, Any]:
-    """The sections of a validated config that can change a run's (or the model's) output."""
-    return {k: v for k, v in config.items() if k not in RUN_SECTIONS_EXCLUDED}
+def run_config(config: Mapping[str, Any], backend: str) -> dict[str, Any]:
+    """The sections of a validated config that can change ``backend``'s output (RUN_SECTIONS).
+
+    The sweeps never can, nor can one simulator's section change the other's runs: editing
+    ``sensor:`` reruns no event run. The analytic backend models the database's forgetting
+    under global communication as ``event.global_forgetting`` configures it.
+    """
+    return {k: config[k] for k in RUN_SECTIONS[backend] if k in config}
 
 
 class _Planner:
@@ -360,9 +376,11 @@ class _Planner:
         arena: str,
         robots: Iterable[int],
         periods: Iterable[float | None],
-        series_duration: Any = None,
+        duration: Any = None,
+        series: bool = False,
         fit: float | None = None,
     ) -> tuple[AnalyticPoint, ...]:
+        """Analytic points; ``duration`` maps a period to the run's length [s] (or None)."""
         if "analytic" not in self.enabled(fig):
             return ()
         variants = [(v, v, ()) for v in fig["analytic_variants"]]
@@ -382,9 +400,8 @@ class _Planner:
                             arena=arena,
                             n_robots=n,
                             period_s=None if period is None else float(period),
-                            series_duration_s=(
-                                None if series_duration is None else float(series_duration(period))
-                            ),
+                            duration_s=None if duration is None else float(duration(period)),
+                            series=series,
                             seed=self.seed(comm, arena, n, period),
                             overrides=tuple(overrides),
                         )
@@ -444,7 +461,9 @@ class _Planner:
                         f["runs"],
                         means_only=True,
                     ),
-                    self.analytic(f, "local", arena, robots, periods),
+                    self.analytic(
+                        f, "local", arena, robots, periods, lambda p: f["duration_periods"] * p
+                    ),
                 )
             )
         for arena in ("small", "big"):
@@ -457,7 +476,7 @@ class _Planner:
                     "local",
                     arena,
                     self.sims(f, "local", arena, [n], [period], dur, f["series_runs"]),
-                    self.analytic(f, "local", arena, [n], [period], series_duration=dur),
+                    self.analytic(f, "local", arena, [n], [period], dur, series=True),
                 )
             )
         return FigurePlan("fig5", tuple(panels), self.sensor_note(f))
@@ -500,7 +519,9 @@ class _Planner:
                 f["runs"],
                 means_only=True,
             ),
-            self.analytic(f, "global", "square", f["robots"], f["periods_s"]),
+            self.analytic(
+                f, "global", "square", f["robots"], f["periods_s"], lambda p: f["changes"] * p
+            ),
         )
         return FigurePlan("fig7", (panel,), self.sensor_note(f))
 
@@ -514,7 +535,7 @@ class _Planner:
                 "global",
                 "square",
                 self.sims(f, "global", "square", [n], [f["period_s"]], dur, f["runs"]),
-                self.analytic(f, "global", "square", [n], [f["period_s"]], series_duration=dur),
+                self.analytic(f, "global", "square", [n], [f["period_s"]], dur, series=True),
             )
             for n in f["robots"]
         )

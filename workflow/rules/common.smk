@@ -7,7 +7,7 @@ import yaml
 from swarmmap import sweeps
 from swarmmap.config import validate
 from swarmmap.errors import SwarmmapError
-from swarmmap.paths import FIGURES, layout_for
+from swarmmap.paths import FIGURES, layout_for, put_cli_on_path
 from swarmmap.tables import figure_jobs
 
 try:
@@ -16,6 +16,7 @@ except SwarmmapError as exc:
     raise SystemExit(f"config error: {exc}")
 
 LAYOUT = layout_for(config)
+put_cli_on_path()
 BACKENDS, _skipped = sweeps.available_backends(config["backends"])
 for _line in _skipped:
     print(_line, file=sys.stderr)
@@ -26,6 +27,7 @@ JOBS = sweeps.run_jobs(PLANS, SPLIT)
 
 wildcard_constraints:
     figure="|".join(FIGURES),
+    backend="|".join(sweeps.BACKEND_ORDER),
     key=sweeps.KEY_PATTERN,
 
 

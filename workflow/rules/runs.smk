@@ -3,19 +3,19 @@
 
 rule run_config:
     output:
-        LAYOUT.run_config(),
+        LAYOUT.run_config("{backend}"),
     log:
-        LAYOUT.log("run_config"),
+        LAYOUT.log("run_config", "{backend}"),
     localrule: True
     params:
-        sections=sweeps.run_config(config),
+        sections=lambda wildcards: sweeps.run_config(config, wildcards.backend),
     run:
         write_yaml(output[0], params.sections)
 
 
 rule simulate_event:
     input:
-        config=LAYOUT.run_config(),
+        config=LAYOUT.run_config("event"),
     output:
         LAYOUT.run("event", "{key}"),
     log:
@@ -30,7 +30,7 @@ rule simulate_event:
 
 rule simulate_sensor:
     input:
-        config=LAYOUT.run_config(),
+        config=LAYOUT.run_config("sensor"),
     output:
         LAYOUT.run("sensor", "{key}"),
     log:
@@ -45,7 +45,7 @@ rule simulate_sensor:
 
 rule analytic:
     input:
-        config=LAYOUT.run_config(),
+        config=LAYOUT.run_config("analytic"),
     output:
         LAYOUT.analytic("{figure}"),
     log:

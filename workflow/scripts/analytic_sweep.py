@@ -11,10 +11,11 @@ import sys
 
 from swarmmap.cli import main
 from swarmmap.experiment import write_json
+from swarmmap.paths import job_log
 from swarmmap.tables import analytic_sweep_dict
 
 sm = snakemake  # noqa: F821 (injected by Snakemake's script directive)
-with open(sm.log[0], "w") as log, contextlib.redirect_stderr(log):
+with job_log(sm.log[0]):
     results = []
     for args, key in zip(sm.params.points, sm.params.point_dicts, strict=True):
         out = io.StringIO()

@@ -1,11 +1,10 @@
 """Adapter: every figure's tables -> comparison.csv, scorecard.csv, comparison.md."""
 
-import contextlib
-
 from swarmmap.compare import write_comparison
+from swarmmap.paths import job_log
 
 sm = snakemake  # noqa: F821 (injected by Snakemake's script directive)
-with open(sm.log[0], "w") as log, contextlib.redirect_stderr(log):
+with job_log(sm.log[0]):
     write_comparison(
         list(sm.input.tables),
         list(sm.input.runs),

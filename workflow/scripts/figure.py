@@ -1,10 +1,9 @@
 """Adapter: a figure's tidy table -> its PNG and PDF (swarmmap.figures)."""
 
-import contextlib
-
 from swarmmap.figures import draw, save
+from swarmmap.paths import job_log
 from swarmmap.tables import read_table
 
 sm = snakemake  # noqa: F821 (injected by Snakemake's script directive)
-with open(sm.log[0], "w") as log, contextlib.redirect_stderr(log):
+with job_log(sm.log[0]):
     save(draw(sm.params.figure, read_table(sm.input[0])), sm.output.png, sm.output.pdf)

@@ -1,11 +1,10 @@
 """Adapter: a figure's run results -> its tidy table and per-run table (swarmmap.tables)."""
 
-import contextlib
-
+from swarmmap.paths import job_log
 from swarmmap.tables import write_figure_tables
 
 sm = snakemake  # noqa: F821 (injected by Snakemake's script directive)
-with open(sm.log[0], "w") as log, contextlib.redirect_stderr(log):
+with job_log(sm.log[0]):
     write_figure_tables(
         sm.params.plan,
         list(sm.input.runs),

@@ -1,0 +1,214 @@
+"""The Snakemake pipeline end to end on tiny inputs, resumption, bad config, and jobs submitted
+one process each through the cluster-generic executor (marked ``workflow``; ~1 min on 2 cores).
+"""
+
+from __future__ import annotations
+
+import csv
+import importlib.util
+import os
+import re
+import shutil
+import subprocess
+import sys
+import textwrap
+from pathlib import Path
+
+import pytest
+
+from swarmmap.tables import RUNS_COLUMNS, TABLE_COLUMNS
+
+pytestmark = pytest.mark.workflow
+
+ROOT = Path(__file__).resolve().parents[1]
+HAS_PYMUNK = importlib.util.find_spec("pymunk") is not None
+
+TINY = """
+profile: tiny
+seed: 11
+backends: [analytic, event, sensor]
+pipeline: {split_replicas: []}
+figures:
+  sensor_duration_s: 60
+  fig4: {backends: [analytic, event], ideal: false, small_robots: [1, 2], big_robots: [1],
+         runs: 2, duration_s: null}
+  fig5: {backends: [analytic, event], small_robots: [2], small_periods_s: [8],
+         big_robots: [2], big_periods_s: [28], runs: 2, duration_periods: 3,
+         series_small_robots: 2, series_big_robots: 2, series_duration_periods: 2}
+  fig6: {robots: [1, 2], runs: 2, duration_s: null}
+  fig7: {backends: [analytic, event], robots: [1, 2], periods_s: [100], changes: 2, runs: 2}
+  fig8: {backends: [analytic, event], robots: [1, 2], period_s: 100, changes: 2, runs: 2}
+"""
+
+
+def _workdir(tmp: Path, text: str = TINY) -> Path:
+    (tmp / "config").mkdir(parents=True)
+    shutil.copy(ROOT / "config" / "config.yaml", tmp / "config" / "config.yaml")
+    (tmp / "config" / "tiny.yaml").write_text(textwrap.dedent(text))
+    return tmp
+
+
+def _snakemake(work: Path, *args: str, check: bool = True) -> subprocess.CompletedProcess:
+    cmd = [
+        sys.executable,
+        "-m",
+        "snakemake",
+        "--snakefile",
+        str(ROOT / "Snakefile"),
+        "--directory",
+        str(work),
+        *args,
+        "--configfile",
+        str(work / "config" / "tiny.yaml"),
+    ]
+    env = {**os.environ, "PATH": os.environ.get("PATH", "")}
+    proc = subprocess.run(cmd, capture_output=True, text=True, env=env, cwd=work, timeout=300)
+    if check and proc.returncode != 0:
+        raise AssertionError(f"snakemake failed ({proc.returncode}):\n{proc.stderr[-4000:]}")
+    return proc
+
+
+def _job_counts(dry_run_output: str) -> dict[str, int]:
+    counts: dict[str, int] = {}
+    stats = dry_run_output.split("Job stats:", 1)[-1].split("\n\n", 1)[0]
+    for line in stats.splitlines():
+        m = re.fullmatch(r"(\w+)\s+(\d+)", line.strip())
+        if m and m.group(1) != "total":
+            counts[m.group(1)] = int(m.group(2))
+    return counts
+
+
+@pytest.fixture(scope="module")
+def tiny_run(tmp_path_factory):
+    work = _workdir(tmp_path_factory.mktemp("wf"))
+    _snakemake(work, "--cores", "2", "--workflow-profile", str(ROOT / "workflow/profiles/default"))
+    return work
+
+
+def _read(path: Path) -> list[dict[str, str]]:
+    with path.open(newline="") as fh:
+        return list(csv.DictReader(fh))
+
+
+def test_every_figure_table_and_comparison_is_written(tiny_run):
+    res = tiny_run / "results" / "tiny"
+    for fig in ("fig4", "fig5", "fig6", "fig7", "fig8"):
+        png, pdf = res / "figures" / f"{fig}.png", res / "figures" / f"{fig}.pdf"
+        assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+        assert pdf.read_bytes()[:5] == b"%PDF-"
+        table = _read(res / "tables" / f"{fig}.csv")
+        assert table
+        assert tuple(table[0]) == TABLE_COLUMNS
+        assert tuple(_read(res / "tables" / f"{fig}_runs.csv")[0]) == RUNS_COLUMNS
+        assert {"analytic", "event"} <= {r["backend"] for r in table}
+    fig6 = {r["backend"] for r in _read(res / "tables" / "fig6.csv")}
+    assert ("sensor" in fig6) == bool(HAS_PYMUNK)
+    comparison = _read(res / "comparison.csv")
+    assert comparison
+    assert {r["metric"] for r in comparison} >= {"learning_time_s", "mean_correct"}
+    cards = _read(res / "scorecard.csv")
+    assert {c["claim"] for c in cards} == {"C1", "C2", "C3", "C4"}
+    assert {c["verdict"] for c in cards} <= {"PASS", "FAIL", "N/A"}
+    assert "Scorecard" in (res / "comparison.md").read_text()
+    resolved = (res / "config.resolved.yaml").read_text()
+    assert "profile: tiny" in resolved
+    assert (res / "logs" / "compare.log").exists()
+
+
+def _dry_run(work: Path) -> str:
+    proc = _snakemake(work, "-n")
+    return proc.stdout + proc.stderr
+
+
+def test_report_is_built(tiny_run):
+    report = tiny_run / "results" / "tiny" / "report.html"
+    _snakemake(tiny_run, "--report", str(report))
+    assert "What the paper reported" in report.read_text()
+
+
+def test_nothing_reruns_and_only_changed_points_do(tiny_run):
+    assert "Nothing to be done" in _dry_run(tiny_run)
+    # interrupted before one run point of figure 6 was written (so before its table, figure and
+    # the comparison): exactly those jobs run again
+    res = tiny_run / "results" / "tiny"
+    victim = next(
+        p
+        for p in sorted((res / "runs/event").rglob("*.json"))
+        if "global-square/n001-static" in str(p)
+    )
+    victim.unlink()
+    for name in ("tables/fig6.csv", "tables/fig6_runs.csv", "figures/fig6.png", "figures/fig6.pdf"):
+        (res / name).unlink()
+    for name in ("comparison.csv", "comparison.md", "scorecard.csv"):
+        (res / name).unlink()
+    counts = _job_counts(_dry_run(tiny_run))
+    assert counts["simulate_event"] == 1
+    assert counts["table"] == 1
+    assert counts["fig6"] == 1
+    assert counts["compare"] == 1
+    assert "analytic" not in counts
+    assert "simulate_sensor" not in counts
+    assert "fig4" not in counts
+    # a changed sweep: only its new point runs (and what reads it)
+    tiny = tiny_run / "config" / "tiny.yaml"
+    tiny.write_text(
+        tiny.read_text().replace("small_robots: [1, 2], big", "small_robots: [1, 2, 3], big")
+    )
+    counts = _job_counts(_dry_run(tiny_run))
+    assert counts["simulate_event"] == 2  # the lost one and the new N_r = 3
+    assert counts["table"] == 2  # figures 4 and 6
+    assert counts["analytic"] == 1  # figure 4's sweep has a new point
+
+
+def test_a_bad_config_stops_in_one_line(tmp_path):
+    work = _workdir(tmp_path)
+    proc = _snakemake(work, "-n", "--config", "figures={fig4: {runs: 0}}", check=False)
+    assert proc.returncode != 0
+    errors = [line for line in proc.stderr.splitlines() if "error" in line.lower()]
+    assert len(errors) == 1
+    assert errors[0].startswith("config error: figures.fig4.runs: '0' is not allowed")
+    assert "Traceback" not in proc.stderr
+    proc = _snakemake(work, "-n", "--config", "backends=[analytic,foo]", check=False)
+    assert proc.returncode != 0
+    assert "config error: backends.1: 'foo' is not allowed" in proc.stderr
+    assert "Traceback" not in proc.stderr
+
+
+SUBMIT = """#!/usr/bin/env bash
+# A local "cluster": every job script runs detached, in its own process; print its id.
+script="${@: -1}"
+echo "$script" >> "$(dirname "$0")/submitted.txt"
+nohup bash "$script" > "$script.out" 2>&1 &
+echo $!
+"""
+
+
+def test_jobs_are_self_contained_under_a_cluster_executor(tmp_path):
+    pytest.importorskip("snakemake_executor_plugin_cluster_generic")
+    work = _workdir(
+        tmp_path,
+        TINY.replace("fig6: {robots", "fig6: {backends: [analytic, event], ideal: false, robots"),
+    )
+    submit = tmp_path / "submit.sh"
+    submit.write_text(SUBMIT)
+    submit.chmod(0o755)
+    target = "results/tiny/tables/fig6.csv"
+    _snakemake(
+        work,
+        target,
+        "--executor",
+        "cluster-generic",
+        "--cluster-generic-submit-cmd",
+        str(submit),
+        "--jobs",
+        "4",
+        "--latency-wait",
+        "5",
+    )
+    submitted = (tmp_path / "submitted.txt").read_text().splitlines()
+    # two event points, the analytic sweep and the table, each its own submitted process
+    assert len(submitted) == 4
+    assert len(set(submitted)) == 4
+    rows = _read(work / target)
+    assert {r["backend"] for r in rows} == {"analytic", "event"}
+    assert {r["n_robots"] for r in rows} == {"1", "2"}

@@ -1,0 +1,48 @@
+# The cluster profile: `snakemake --profile workflow/profiles/slurm --configfile config/paper.yaml`
+# (needs the `cluster` extra: snakemake-executor-plugin-slurm). Every run point is its own SLURM
+# job; jobs share nothing but their files (the repository's results/ on a shared filesystem).
+# Set your account and partition here or on the command line, e.g.
+#   --default-resources slurm_account=myproj slurm_partition=short
+executor: slurm
+jobs: 200
+latency-wait: 60
+retries: 1
+rerun-incomplete: true
+printshellcmds: true
+show-failed-logs: true
+rerun-triggers: [mtime, params, input, software-env, code]
+default-resources:
+  # slurm_account: myproj
+  # slurm_partition: short
+  cpus_per_task: 1
+  mem_mb: 1000
+  runtime: 15
+# Per-rule resources (minutes, MiB). Runtimes are generous bounds for the paper profile
+# (docs/pipeline.md has the measured costs): an event batch of 10 runs takes seconds to
+# minutes, one sensor replica up to an hour at the paper profile's 20000 s cap.
+set-resources:
+  simulate_event:
+    runtime: 60
+    mem_mb: 2000
+  simulate_sensor:
+    runtime: 180
+    mem_mb: 2000
+  analytic:
+    runtime: 15
+    mem_mb: 2000
+  table:
+    runtime: 20
+    mem_mb: 4000
+  compare:
+    runtime: 10
+    mem_mb: 2000
+  fig4:
+    runtime: 5
+  fig5:
+    runtime: 5
+  fig6:
+    runtime: 5
+  fig7:
+    runtime: 5
+  fig8:
+    runtime: 5
