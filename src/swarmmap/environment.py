@@ -41,6 +41,7 @@ class Objects:
         self.period_s = period_s
         self._rng = rng
         self._usable = np.flatnonzero(arena.zones.usable)
+        self._usable_list: list[int] = self._usable.tolist()  # relocate's scan: ints, not numpy
         chosen = rng.choice(self._usable, size=n_objects, replace=False)
         self.zones: list[int] = [int(z) for z in chosen]
         self.phase_s: list[float] = (
@@ -78,7 +79,7 @@ class Objects:
     def relocate(self, i: int) -> tuple[int, int]:
         """Move object i to a uniformly chosen free usable zone; returns (old, new) zones."""
         occupied = set(self.zones)
-        free = [int(z) for z in self._usable if z not in occupied]
+        free = [z for z in self._usable_list if z not in occupied]
         old = self.zones[i]
         if not free:  # every usable zone is taken: the object stays where it is
             return old, old
