@@ -169,6 +169,24 @@ def test_global_chain_matches_reference(n_robots, n_objects):
     np.testing.assert_allclose(fast, ref, rtol=1e-9, atol=1e-15)
 
 
+@pytest.mark.parametrize("n_robots", [2, 4, 7])
+def test_global_chain_by_inclusion_exclusion(n_robots):
+    """A set of k locations all stays missing in a step with probability
+    1 - n (1 - (1-P_s)^k) (1-P_s)^(N_s (n-1)) (one robot alone broadcasts and saw one of
+    them), so P_success(T) = sum_k C(N_s, k) (-1)^k stay_k^T: the chain's law."""
+    pr = prims("square")
+    q, n_obj = 1 - pr.p_s, 4
+    t = np.arange(300.0)
+    exact = sum(
+        math.comb(n_obj, k)
+        * (-1) ** k
+        * (1 - n_robots * (1 - q**k) * q ** (n_obj * (n_robots - 1))) ** t
+        for k in range(n_obj + 1)
+    )
+    fast = 1 - broadcast.chain_survival(300, pr.p_s, n_robots, n_obj)
+    np.testing.assert_allclose(fast, exact, rtol=1e-9, atol=1e-13)
+
+
 def test_global_chain_with_one_robot_is_eq2():
     pr = prims("square")
     np.testing.assert_allclose(
