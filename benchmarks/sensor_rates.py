@@ -68,6 +68,8 @@ def main() -> None:
     ap.add_argument("--seconds", type=float, default=600.0)
     ap.add_argument("--set", action="append", default=[], dest="overrides")
     ap.add_argument("--event", action="store_true", help="the event-backend consistency check")
+    ap.add_argument("--arena", choices=["small", "big", "square"], help="only this arena")
+    ap.add_argument("--no-static", action="store_true", help="skip the learning-time runs")
     args = ap.parse_args()
     if args.event:
         event_consistency(args.overrides)
@@ -75,6 +77,8 @@ def main() -> None:
     cfg = load_config(overrides=args.overrides)
     print(f"{args.runs} runs x {args.seconds:.0f} s per configuration, pooled; {args.overrides}")
     for comm, arena, n in CONFIGS:
+        if args.arena and arena != args.arena:
+            continue
         prim = scenario_for(RunSpec("sensor", comm, arena, n), cfg).primitives
         results = [
             run(RunSpec("sensor", comm, arena, n, duration_s=args.seconds, seed=1, replica=i), cfg)
@@ -113,10 +117,11 @@ def main() -> None:
                 print(f"  {k:<6}{m:>10.4f}{geo:>11.4f}{m / geo:>8.2f}{occ_s}")
             else:
                 print(f"  {k:<6}{'-':>10}{geo:>11.4f}")
-        outer = np.mean([r["extra"]["ring_visit_frequency"][-1] for r in results])
+        visits = np.mean([r["extra"]["ring_visit_frequency"] for r in results], axis=0)
+        area = results[0]["extra"]["ring_area_share"]
         print(
-            f"  outer ring: {outer:.2f}"
-            f" of the time (area share {results[0]['extra']['ring_area_share'][-1]:.2f});"
+            f"  time in ring 0 {visits[0]:.2f} (area share {area[0]:.2f}),"
+            f" outer ring {visits[-1]:.2f} (area share {area[-1]:.2f});"
             f" crossings/step {mean_extra('crossings_per_step'):.2f};"
             f" P(see | crossing an occupied zone) {mean_extra('see_given_crossing'):.2f}"
         )
@@ -126,6 +131,8 @@ def main() -> None:
             f" wrong zone {mean_extra('odometry', 'wrong_zone_fraction'):.2f};"
             f" mean speed {mean_extra('motion', 'mean_speed_m_s'):.3f} m/s"
         )
+        if args.no_static:
+            continue
         static = [
             run(RunSpec("sensor", comm, arena, n, seed=2, replica=i), cfg) for i in range(args.runs)
         ]
