@@ -420,6 +420,287 @@ properties:
           to 1 broadcasts (zone, 1, t), heard (rule 3) and jammed like a sighting; none, only
           sightings are broadcast and the database never forgets.
   # <<pipeline sections: issue 5/6 insert `figures:`, `comparison:`, `calibration:`... here>>
+  beyond:
+    type: object
+    additionalProperties: false
+    default: {}
+    description: >
+      Beyond the paper (issue 6, docs/beyond.md): the primitive rates measured by the sensor
+      backend fed back to the other backends, the region of (N_r, P) where learning succeeds,
+      the best team size under global communication, and the learning time's elasticities.
+    properties:
+      calibration:
+        type: object
+        additionalProperties: false
+        default: {}
+        description: >
+          Static sensor runs of a fixed length that measure P_s, P_r, P_db, P_c and the zone-ring
+          shares per arena (small and big under local communication, square under global);
+          figures 4 and 6 are rerun with them by the analytic and event backends (variant
+          calibrated). Skipped, with one line, without pymunk or without the sensor backend.
+        properties:
+          small_robots:
+            type: array
+            items: {type: integer, minimum: 1, maximum: 1000}
+            minItems: 1
+            uniqueItems: true
+            default: [1, 5]
+            description: Team sizes of the measurement runs in this arena (rates are pooled over them).
+          big_robots:
+            type: array
+            items: {type: integer, minimum: 1, maximum: 1000}
+            minItems: 1
+            uniqueItems: true
+            default: [5, 10]
+            description: Team sizes of the measurement runs in this arena (rates are pooled over them).
+          square_robots:
+            type: array
+            items: {type: integer, minimum: 1, maximum: 1000}
+            minItems: 1
+            uniqueItems: true
+            default: [1, 4]
+            description: Team sizes of the measurement runs in this arena (rates are pooled over them).
+          runs:
+            type: integer
+            minimum: 1
+            maximum: 10000
+            default: 4
+            description: Measurement runs (replicas) per team size.
+          duration_s:
+            type: number
+            exclusiveMinimum: 0
+            maximum: 10000000
+            default: 1000
+            description: "Length of every measurement run [s] (a fixed length: runs that stop when learned would bias the rates)."
+          confidence:
+            type: number
+            exclusiveMinimum: 0
+            exclusiveMaximum: 1
+            default: 0.95
+            description: Confidence level of the rates' intervals (Clopper-Pearson, and the t interval over runs).
+          ring_weights:
+            type: boolean
+            default: true
+            description: >
+              Also give the event backend the measured share of zone crossings per ring
+              (event.ring_weights), with P_s rescaled so that the mean sighting rate over the
+              zones objects occupy stays the measured one; false: the four rates only.
+          analytic_variants:
+            type: array
+            items: {type: string, enum: [as_printed, consistent]}
+            uniqueItems: true
+            default: [as_printed, consistent]
+            description: "Analytic variants rerun with the measured rates (labelled calibrated and consistent_calibrated), among those figures 4 and 6 draw."
+      boundaries:
+        type: object
+        additionalProperties: false
+        default: {}
+        description: >
+          Where learning succeeds: the (N_r, P) at which the database keeps, on average, at
+          least min_correct N_s current locations known and at most max_wrong N_s wrong ones;
+          from the analytic dynamic model on a fine grid, and from the event backend on a
+          coarser one, for every arena and communication mode listed.
+        properties:
+          min_correct:
+            type: number
+            minimum: 0
+            maximum: 1
+            default: 0.8
+            description: Least mean fraction of the N_s current locations the database knows.
+          max_wrong:
+            type: number
+            minimum: 0
+            maximum: 1
+            default: 0.2
+            description: Largest mean number of wrong locations the database holds, as a fraction of N_s.
+          arenas:
+            type: array
+            items: {type: string, enum: [small, big, square]}
+            minItems: 1
+            uniqueItems: true
+            default: [small, big, square]
+            description: Arenas mapped (one column of panels each).
+          comms:
+            type: array
+            items: {type: string, enum: [local, global]}
+            minItems: 1
+            uniqueItems: true
+            default: [local, global]
+            description: Communication modes mapped (one row of panels each).
+          variant:
+            type: string
+            enum: [as_printed, consistent]
+            default: consistent
+            description: Analytic variant of the heatmap (the consistent one models the process the event backend simulates).
+          max_robots:
+            type: integer
+            minimum: 1
+            maximum: 1000
+            default: 15
+            description: The analytic grid's robot counts are 1..max_robots.
+          periods_s:
+            type: object
+            additionalProperties: false
+            default: {}
+            description: "Range [P_min, P_max] of the periods [s] per arena; the grids are log-spaced in it."
+            properties:
+              small:
+                type: array
+                items: {type: number, exclusiveMinimum: 0, maximum: 10000000}
+                minItems: 2
+                maxItems: 2
+                default: [8, 2000]
+                description: "[P_min, P_max] in seconds."
+              big:
+                type: array
+                items: {type: number, exclusiveMinimum: 0, maximum: 10000000}
+                minItems: 2
+                maxItems: 2
+                default: [28, 6000]
+                description: "[P_min, P_max] in seconds."
+              square:
+                type: array
+                items: {type: number, exclusiveMinimum: 0, maximum: 10000000}
+                minItems: 2
+                maxItems: 2
+                default: [20, 3000]
+                description: "[P_min, P_max] in seconds."
+          n_periods:
+            type: integer
+            minimum: 2
+            maximum: 1000
+            default: 40
+            description: Periods of the analytic grid (log-spaced).
+          event_robots:
+            type: array
+            items: {type: integer, minimum: 1, maximum: 1000}
+            minItems: 1
+            uniqueItems: true
+            default: [1, 3, 6, 10, 15]
+            description: Robot counts of the event backend's coarse grid.
+          event_n_periods:
+            type: integer
+            minimum: 2
+            maximum: 1000
+            default: 6
+            description: Periods of the event grid (log-spaced in the same range).
+          event_runs:
+            type: integer
+            minimum: 1
+            maximum: 10000
+            default: 3
+            description: Event runs per point of the coarse grid.
+          event_changes:
+            type: number
+            exclusiveMinimum: 0
+            maximum: 100000
+            default: 10
+            description: Length of each event run, in periods P.
+          burn_in_periods:
+            type: number
+            minimum: 0
+            maximum: 1000
+            default: 2
+            description: The event runs' means are taken after this many periods (the model's are stationary); below event_changes.
+      optimum:
+        type: object
+        additionalProperties: false
+        default: {}
+        description: >
+          Under global communication equation (2) makes large teams slower: the team size that
+          minimises the mean learning time, from the analytic model, and the event backend's
+          learning times there and on either side with one-sided tests.
+        properties:
+          arenas:
+            type: array
+            items: {type: string, enum: [small, big, square]}
+            minItems: 1
+            uniqueItems: true
+            default: [square, small, big]
+            description: Arenas whose optimum is sought (global communication).
+          variants:
+            type: array
+            items: {type: string, enum: [as_printed, consistent]}
+            minItems: 1
+            uniqueItems: true
+            default: [as_printed, consistent]
+            description: Analytic variants searched (as printed, equation (2); consistent, its exact chain).
+          max_robots:
+            type: integer
+            minimum: 2
+            maximum: 1000
+            default: 200
+            description: Largest team size searched and drawn (the search refuses an optimum at this edge).
+          event_arenas:
+            type: array
+            items: {type: string, enum: [small, big, square]}
+            uniqueItems: true
+            default: [square, small]
+            description: Arenas whose optimum is checked in the event backend.
+          event_runs:
+            type: integer
+            minimum: 2
+            maximum: 100000
+            default: 200
+            description: Event runs per team size tested.
+          min_effect:
+            type: number
+            exclusiveMinimum: 0
+            maximum: 10
+            default: 0.25
+            description: >
+              The far neighbours tested are the nearest team sizes on each side at which the
+              model's mean learning time exceeds the optimum's by this fraction (so that the test
+              has power); the immediate neighbours n* - 1 and n* + 1 are tested too.
+          alpha:
+            type: number
+            exclusiveMinimum: 0
+            exclusiveMaximum: 1
+            default: 0.05
+            description: Significance level of the one-sided tests (Mann-Whitney U and Welch's t, neighbour slower than the optimum).
+      sensitivity:
+        type: object
+        additionalProperties: false
+        default: {}
+        description: >
+          Elasticities d ln T / d ln x of the analytic mean learning time: arena area, object
+          area S_s, radio range, database radius and robot count, by central differences in log
+          space (robot count: over n - 1 and n + 1, forward from n = 1).
+        properties:
+          arenas:
+            type: array
+            items: {type: string, enum: [small, big, square]}
+            minItems: 1
+            uniqueItems: true
+            default: [small, big, square]
+            description: Arenas of the table.
+          comms:
+            type: array
+            items: {type: string, enum: [local, global]}
+            minItems: 1
+            uniqueItems: true
+            default: [local, global]
+            description: Communication modes of the table.
+          robots:
+            type: array
+            items: {type: integer, minimum: 1, maximum: 1000}
+            minItems: 1
+            uniqueItems: true
+            default: [1, 4, 10]
+            description: Team sizes at which the elasticities are taken.
+          variants:
+            type: array
+            items: {type: string, enum: [as_printed, consistent]}
+            minItems: 1
+            uniqueItems: true
+            default: [as_printed, consistent]
+            description: Analytic variants of the table.
+          log_step:
+            type: number
+            exclusiveMinimum: 0
+            maximum: 1
+            default: 0.05
+            description: "Half-width h of the central difference in ln x: x e^-h and x e^h."
   figures:
     type: object
     additionalProperties: false

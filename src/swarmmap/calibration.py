@@ -1,0 +1,793 @@
+"""Calibration: the model's primitive probabilities measured in the sensor backend (issue 6).
+
+The paper tuned P_s (+20 %, section 5.1) and S_db (section 4.1) by hand until its model matched
+Webots. Here the sensor backend's runs measure every per-step rate, and the analytic and event
+backends rerun figures 4 and 6 with them as a ``calibrated`` variant. docs/beyond.md explains
+each choice; in short:
+
+*Measurement runs* (:class:`MeasurementPoint`): static runs of a fixed length, not the figures'
+runs that stop when the database has learned (a stopping time that depends on the very events
+counted, so it would bias the rates). One set of runs per arena, in the communication mode of
+its figure (small and big: local, figure 4; square: global, figure 6), at the team sizes of
+``beyond.calibration``.
+
+*Rates* (:func:`measure`): each rate is events per exposure in model steps, pooled over the runs
+by summing counts and exposures (``extra.rate_counts`` of a sensor result; an event result's
+counts are rebuilt from its events, for tests and cross-checks). Interval: Clopper-Pearson,
+``scipy.stats.binomtest(k, n).proportion_ci(confidence, method="exact")``, with n the exposure
+rounded to steps. A step is not an independent trial (a robot near the database stays near it),
+so the between-run spread is reported too: the t interval of the per-run rates and the
+dispersion, the ratio of their variance to the binomial one (1 for independent steps).
+
+*Zone rings*: the share of zone crossings per ring (with Clopper-Pearson intervals from the
+counts), the share of time spent per ring (``ring_visit_frequency``) and each ring's share of
+the area, for the event backend's ``event.ring_weights``. With ring weights the event backend's
+sighting rate of an object in zone z is P_s times (crossing share / area share) of z's ring, so
+the event overlay divides P_s by the mean of that ratio over the zones objects may occupy: the
+mean sighting rate stays the measured one. When P_s A / S_zone > 1 in some usable zone the event
+backend cannot derive sightings from crossings; its calibrated runs then take ``--ideal``
+(sightings at rate P_s, no false forgetting) and rates.yaml says so.
+
+``rates.yaml`` (:func:`write_rates`) holds, per arena, the rates with their intervals, the
+paper's geometric rates and hand fits beside them, and the overrides in both forms: ``--set``
+strings (``overrides.analytic`` / ``overrides.event``) and config overlays (``config.*``).
+"""
+
+from __future__ import annotations
+
+import copy
+import math
+import os
+import tempfile
+from collections.abc import Iterable, Mapping, Sequence
+from dataclasses import dataclass, replace
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import yaml
+from scipy import stats
+
+from swarmmap import __version__
+from swarmmap.errors import ConfigError
+from swarmmap.experiment import RunSpec, derive_seed, run_batch, scenario_for, summarise, write_json
+from swarmmap.geometry import arena_from_config, constants_from_config, primitives
+from swarmmap.results import read_result
+from swarmmap.sweeps import AnalyticPoint, FigurePlan, Panel, SimPoint
+from swarmmap.tables import RUNS_COLUMNS, TABLE_COLUMNS, figure_tables, read_table, write_table
+
+__all__ = [
+    "CALIBRATED_FIGURES",
+    "CALIBRATION_FORMAT",
+    "FIGURE_COMM",
+    "RATES_COLUMNS",
+    "RATE_NAMES",
+    "SUMMARY_COLUMNS",
+    "MeasurementPoint",
+    "RateEstimate",
+    "calibrated_config",
+    "calibrated_plan",
+    "calibration_summary",
+    "deep_merge",
+    "measure",
+    "measurement_points",
+    "proportion_ci",
+    "rate_counts",
+    "rates_rows",
+    "read_rates",
+    "run_calibrated",
+    "write_calibrated_tables",
+    "write_rates",
+    "write_summary",
+]
+
+CALIBRATION_FORMAT = "swarmmap-calibration/1"
+RATE_NAMES = ("p_s", "p_r", "p_db", "p_c")
+CALIBRATED_FIGURES = ("fig4", "fig6")
+# The arenas of the calibrated figures and the communication mode each is measured in.
+FIGURE_COMM = {"small": "local", "big": "local", "square": "global"}
+ARENAS_OF = {"fig4": ("small", "big"), "fig6": ("square",)}
+# Table label of the calibrated version of each analytic variant.
+CALIBRATED_LABEL = {"as_printed": "calibrated", "consistent": "consistent_calibrated"}
+SUMMARY_COLUMNS = (
+    "figure",
+    "arena",
+    "comm",
+    "n_robots",
+    "backend",
+    "variant",
+    "reference_backend",
+    "rel_error",
+)
+RATES_COLUMNS = (
+    "arena",
+    "comm",
+    "rate",
+    "measured",
+    "ci_low",
+    "ci_high",
+    "runs_ci_low",
+    "runs_ci_high",
+    "dispersion",
+    "count",
+    "exposure_steps",
+    "geometric",
+    "measured_over_geometric",
+    "paper_fit",
+    "measured_over_paper_fit",
+)
+
+
+# ---------------------------------------------------------------------------------------------
+# Measurement runs
+
+
+@dataclass(frozen=True)
+class MeasurementPoint:
+    """``runs`` static sensor runs of ``duration_s`` in one arena at one team size."""
+
+    arena: str
+    comm: str
+    n_robots: int
+    duration_s: float
+    runs: int
+    seed: int
+
+    @property
+    def key(self) -> str:
+        """Path key under ``calibration/runs/sensor/``."""
+        d = repr(float(self.duration_s)).removesuffix(".0")
+        return f"{self.comm}-{self.arena}/n{self.n_robots:03d}-d{d}-r{self.runs}"
+
+    def cli_args(self) -> list[str]:
+        """``swarmmap run`` arguments, without ``--config`` and ``--out``."""
+        return [
+            "run",
+            "--backend",
+            "sensor",
+            "--comm",
+            self.comm,
+            "--arena",
+            self.arena,
+            "--robots",
+            str(self.n_robots),
+            "--static",
+            "--duration",
+            repr(float(self.duration_s)),
+            "--seed",
+            str(self.seed),
+            "--runs",
+            str(self.runs),
+        ]
+
+    def expected_spec(self) -> dict[str, Any]:
+        """What the result must say it is (checked when read back)."""
+        return {
+            "backend": "sensor",
+            "comm": self.comm,
+            "arena": self.arena,
+            "n_robots": self.n_robots,
+            "period_s": None,
+            "duration_s": float(self.duration_s),
+            "seed": self.seed,
+            "replica": None if self.runs > 1 else 0,
+            "ideal": False,
+            "overrides": [],
+        }
+
+
+def measurement_points(config: Mapping[str, Any]) -> list[MeasurementPoint]:
+    """The sensor measurement runs of ``beyond.calibration``, arena by arena."""
+    cal = config["beyond"]["calibration"]
+    out = []
+    for arena, comm in FIGURE_COMM.items():
+        for n in cal[f"{arena}_robots"]:
+            seed = derive_seed(config["seed"], f"calibration/{comm}/{arena}/{n}")
+            out.append(
+                MeasurementPoint(arena, comm, int(n), float(cal["duration_s"]), cal["runs"], seed)
+            )
+    return out
+
+
+# ---------------------------------------------------------------------------------------------
+# Rates from counts
+
+
+def rate_counts(result: Mapping[str, Any]) -> dict[str, tuple[float, float]]:
+    """{rate: (count, exposure in steps)} of one run result.
+
+    A sensor result carries them (``extra.rate_counts``). For an event result they are rebuilt
+    from its events and its ``extra.steps`` as the event backend defines its rates (no ``p_c``:
+    the event backend does not record the broadcasts' listeners).
+    """
+    extra = result.get("extra") or {}
+    if "rate_counts" in extra:
+        return {k: (float(c), float(n)) for k, (c, n) in extra["rate_counts"].items()}
+    spec, events = result["spec"], result["events"]
+    n, k, n_obj = spec["n_robots"], extra.get("steps"), result["n_objects"]
+    if k is None:
+        raise ValueError("a result without extra.rate_counts or extra.steps has no rate counts")
+    out: dict[str, tuple[float, float]] = {}
+    if n * k and n_obj:
+        out["p_s"] = (float(events["sighting"]), float(n * k * n_obj))
+    if n * k and spec["comm"] == "local":
+        out["p_db"] = (float(events["db_meeting"]), float(n * k))
+        if n > 1:
+            out["p_r"] = (float(events["robot_meeting"]), float(k * n * (n - 1) / 2))
+    return out
+
+
+def proportion_ci(count: float, exposure: float, confidence: float) -> tuple[float, float]:
+    """Clopper-Pearson interval of a per-step probability from ``count`` events in
+    ``exposure`` steps (rounded to whole steps, at least ``count``)."""
+    k = round(count)
+    n = max(k, round(exposure), 1)
+    ci = stats.binomtest(k, n).proportion_ci(confidence_level=confidence, method="exact")
+    return float(ci.low), float(ci.high)
+
+
+@dataclass(frozen=True)
+class RateEstimate:
+    """One measured rate, pooled over runs.
+
+    Attributes
+    ----------
+    value
+        count / exposure, the pooled per-step probability.
+    ci
+        Its Clopper-Pearson interval (steps as independent trials).
+    runs_ci
+        The t interval of the per-run rates (None with fewer than two runs).
+    dispersion
+        Variance of the per-run rates over the binomial variance p(1-p)/exposure expected of
+        independent steps (None with fewer than two runs); above 1, ``runs_ci`` is the honest
+        interval.
+    """
+
+    name: str
+    value: float
+    ci: tuple[float, float]
+    count: float
+    exposure: float
+    n_runs: int
+    runs_ci: tuple[float, float] | None
+    dispersion: float | None
+
+    def as_dict(self) -> dict[str, Any]:
+        return {
+            "value": self.value,
+            "ci_low": self.ci[0],
+            "ci_high": self.ci[1],
+            "count": self.count,
+            "exposure_steps": self.exposure,
+            "n_runs": self.n_runs,
+            "runs_ci_low": None if self.runs_ci is None else self.runs_ci[0],
+            "runs_ci_high": None if self.runs_ci is None else self.runs_ci[1],
+            "dispersion": self.dispersion,
+        }
+
+
+def _estimate(name: str, per_run: Sequence[tuple[float, float]], confidence: float) -> RateEstimate:
+    count = float(sum(c for c, _ in per_run))
+    exposure = float(sum(n for _, n in per_run))
+    value = count / exposure
+    runs_ci = dispersion = None
+    rates = np.array([c / n for c, n in per_run if n > 0])
+    if len(rates) >= 2:
+        sem = float(np.std(rates, ddof=1) / math.sqrt(len(rates)))
+        half = float(stats.t.ppf(0.5 + confidence / 2, len(rates) - 1)) * sem
+        mean = float(np.mean(rates))
+        runs_ci = (max(0.0, mean - half), mean + half)
+        # Under independent steps Var(rate_i) = p (1 - p) / n_i; compare the weighted spread.
+        expos = np.array([n for _, n in per_run if n > 0])
+        chi2 = float(np.sum(expos * (rates - value) ** 2) / max(value * (1 - value), 1e-300))
+        dispersion = chi2 / (len(rates) - 1)
+    return RateEstimate(
+        name,
+        value,
+        proportion_ci(count, exposure, confidence),
+        count,
+        exposure,
+        len(per_run),
+        runs_ci,
+        dispersion,
+    )
+
+
+def _runs_of(result: Mapping[str, Any]) -> list[Mapping[str, Any]]:
+    return list(result.get("runs", [result]))
+
+
+def _ring_shares(runs: Sequence[Mapping[str, Any]], confidence: float) -> dict[str, Any]:
+    cross = np.zeros(0)
+    visit_w = np.zeros(0)
+    weight = 0.0
+    area: list[float] = []
+    for r in runs:
+        e = r.get("extra") or {}
+        c = np.asarray(e.get("crossings_per_ring", []), dtype=float)
+        if c.size:
+            cross = c if cross.size == 0 else cross + c
+        v = np.asarray(e.get("ring_visit_frequency", []), dtype=float)
+        if v.size:
+            w = float(e.get("model_steps_per_robot", 1.0)) * r["spec"]["n_robots"]
+            visit_w = v * w if visit_w.size == 0 else visit_w + v * w
+            weight += w
+        area = list(e.get("ring_area_share", area))
+    out: dict[str, Any] = {}
+    if cross.size and cross.sum() > 0:
+        total = float(cross.sum())
+        out["ring_crossing_share"] = (cross / total).tolist()
+        cis = [proportion_ci(c, total, confidence) for c in cross]
+        out["ring_crossing_share_ci"] = [list(ci) for ci in cis]
+        out["crossings_per_ring"] = [int(c) for c in cross]
+    if visit_w.size and weight > 0:
+        out["ring_visit_frequency"] = (visit_w / weight).tolist()
+    if area:
+        out["ring_area_share"] = [float(a) for a in area]
+    return out
+
+
+def measure(
+    results: Iterable[Mapping[str, Any]], confidence: float = 0.95
+) -> dict[str, dict[str, Any]]:
+    """Pool run results (batches or single runs) arena by arena.
+
+    Returns ``{arena: {"comm", "robots", "n_runs", "rates": {name: RateEstimate},
+    "by_robots": {n: {name: value}}, ring shares...}}``. Rates not measured in an arena (no
+    database under global communication, no local broadcast) are absent.
+    """
+    per_arena: dict[str, list[Mapping[str, Any]]] = {}
+    for res in results:
+        for r in _runs_of(res):
+            per_arena.setdefault(r["spec"]["arena"], []).append(r)
+    out: dict[str, dict[str, Any]] = {}
+    for arena, runs in sorted(per_arena.items()):
+        comms = sorted({r["spec"]["comm"] for r in runs})
+        counts: dict[str, list[tuple[float, float]]] = {}
+        by_n: dict[int, dict[str, list[float]]] = {}
+        for r in runs:
+            n = int(r["spec"]["n_robots"])
+            for name, (c, e) in rate_counts(r).items():
+                if e > 0:
+                    counts.setdefault(name, []).append((c, e))
+                    acc = by_n.setdefault(n, {}).setdefault(name, [0.0, 0.0])
+                    acc[0] += c
+                    acc[1] += e
+        rates = {
+            name: _estimate(name, counts[name], confidence) for name in RATE_NAMES if name in counts
+        }
+        out[arena] = {
+            "comm": comms[0] if len(comms) == 1 else comms,
+            "robots": sorted(by_n),
+            "n_runs": len(runs),
+            "simulated_s": float(sum(r["duration_s"] for r in runs)),
+            "rates": rates,
+            "by_robots": {
+                n: {k: c / e for k, (c, e) in sorted(v.items())} for n, v in sorted(by_n.items())
+            },
+            **_ring_shares(runs, confidence),
+        }
+    return out
+
+
+# ---------------------------------------------------------------------------------------------
+# Overlays
+
+
+def deep_merge(base: Mapping[str, Any], overlay: Mapping[str, Any]) -> dict[str, Any]:
+    """A copy of ``base`` with ``overlay`` merged in, mapping by mapping."""
+    out = copy.deepcopy(dict(base))
+    for k, v in overlay.items():
+        if isinstance(v, Mapping) and isinstance(out.get(k), Mapping):
+            out[k] = deep_merge(out[k], v)
+        else:
+            out[k] = copy.deepcopy(v)
+    return out
+
+
+def _num(x: float) -> str:
+    return repr(float(x))
+
+
+def _overrides(overlay: Mapping[str, Any], prefix: str = "") -> list[str]:
+    out = []
+    for k, v in overlay.items():
+        key = f"{prefix}{k}"
+        if isinstance(v, Mapping):
+            out += _overrides(v, key + ".")
+        elif isinstance(v, list):
+            out.append(f"{key}=[{','.join(_num(x) for x in v)}]")
+        else:
+            out.append(f"{key}={_num(v)}")
+    return out
+
+
+def _geometric(config: Mapping[str, Any], arena: str) -> dict[str, float]:
+    """The paper's S/A rates (no scale, no calibrated rate) for an arena."""
+    plain = deep_merge(
+        config, {"model": {"rates": dict.fromkeys(RATE_NAMES), "p_s_scale": 1, "p_db_scale": 1}}
+    )
+    pr = primitives(arena_from_config(arena, plain), constants_from_config(plain))
+    return {"p_s": pr.p_s, "p_r": pr.p_r, "p_db": pr.p_db, "p_c": pr.p_c, "step_s": pr.step_s}
+
+
+def _event_overlay(
+    config: Mapping[str, Any],
+    arena: str,
+    rates: Mapping[str, float],
+    shares: Sequence[float] | None,
+) -> tuple[dict[str, Any], str, str]:
+    """The event backend's overlay, its mode (normal or ideal) and a note saying why.
+
+    Tried in turn: the rates and the ring weights (P_s rescaled, module docstring); the rates
+    alone; the ideal mode with the rates (unscaled: ideal sightings do not depend on the zone)
+    and the ring weights. The first the event backend accepts in its normal mode is taken.
+    """
+    from swarmmap.events.zones import zone_rates
+
+    spec = RunSpec("event", FIGURE_COMM[arena], arena, 1, duration_s=1.0)
+
+    def overlay_of(p_rates: Mapping[str, float], weights: Sequence[float] | None):
+        out: dict[str, Any] = {"model": {"rates": dict(p_rates)}}
+        if weights is not None:
+            out["event"] = {"ring_weights": {arena: [float(w) for w in weights]}}
+        return out
+
+    def refusal(overlay: Mapping[str, Any], weights: Sequence[float] | None) -> str | None:
+        try:
+            zone_rates(scenario_for(spec, deep_merge(config, overlay)), weights)
+        except ConfigError as exc:
+            return str(exc)
+        return None
+
+    tried = []
+    if shares is not None and "p_s" in rates:
+        # Crossing probabilities do not depend on P_s, and the ideal mode never refuses one.
+        sc = scenario_for(replace(spec, ideal=True), deep_merge(config, overlay_of(rates, shares)))
+        zones = sc.arena.zones
+        ratio = zone_rates(sc, shares).cross * sc.arena.area_m2 / np.asarray(zones.areas_m2)
+        mean_ratio = float(np.mean(ratio[zones.usable]))
+        scaled = {**rates, "p_s": min(1.0, rates["p_s"] / mean_ratio)}
+        overlay = overlay_of(scaled, shares)
+        why = refusal(overlay, shares)
+        if why is None:
+            return (
+                overlay,
+                "normal",
+                (
+                    "normal mode; ring weights from the measured crossing shares, P_s divided by "
+                    f"{mean_ratio:.4g} (mean crossing/area share ratio over the usable zones) so "
+                    "that the mean sighting rate is the measured one"
+                ),
+            )
+        tried.append(f"with ring weights: {why}")
+    overlay = overlay_of(rates, None)
+    why = refusal(overlay, None)
+    if why is None:
+        note = "normal mode, the four rates"
+        if tried:
+            note += " without ring weights (" + "; ".join(tried) + ")"
+        return overlay, "normal", note
+    tried.append(why)
+    return (
+        overlay_of(rates, shares),
+        "ideal",
+        (
+            "ideal mode (sightings at rate P_s, no false forgetting): the normal mode refuses the "
+            "measured rates (" + "; ".join(tried) + ")"
+        ),
+    )
+
+
+def calibrated_config(
+    config: Mapping[str, Any], calibration: Mapping[str, Any], arena: str, backend: str
+) -> dict[str, Any]:
+    """``config`` with the arena's calibrated overlay for ``backend`` (analytic or event)."""
+    entry = calibration["arenas"].get(arena)
+    if entry is None:
+        raise ConfigError("calibration.arenas", arena, "an arena measured in rates.yaml")
+    return deep_merge(config, entry["config"][backend])
+
+
+def write_rates(
+    results: Iterable[Mapping[str, Any]],
+    config: Mapping[str, Any],
+    path: str | Path,
+) -> dict[str, Any]:
+    """Measure the rates of ``results`` and write rates.yaml (module docstring); returns it."""
+    cal = config["beyond"]["calibration"]
+    conf = float(cal["confidence"])
+    measured = measure(results, conf)
+    arenas: dict[str, Any] = {}
+    for arena, m in measured.items():
+        geo = _geometric(config, arena)
+        ar = arena_from_config(arena, config)
+        # A rate never seen (count 0) cannot be a probability > 0: it keeps its geometric value.
+        rates = {k: est.value for k, est in m["rates"].items() if est.value > 0}
+        shares = m.get("ring_crossing_share") if cal["ring_weights"] else None
+        ev_overlay, mode, note = _event_overlay(config, arena, rates, shares)
+        entry: dict[str, Any] = {
+            "comm": m["comm"],
+            "robots": m["robots"],
+            "n_runs": m["n_runs"],
+            "simulated_s": m["simulated_s"],
+            "step_s": geo["step_s"],
+            "rates": {},
+            "by_robots": {str(n): v for n, v in m["by_robots"].items()},
+        }
+        for name, est in m["rates"].items():
+            d = est.as_dict()
+            d["geometric"] = geo[name]
+            d["measured_over_geometric"] = est.value / geo[name]
+            entry["rates"][name] = d
+        paper: dict[str, Any] = {}
+        if "p_s" in rates:
+            fit = 1.2 * geo["p_s"]
+            paper["p_s_fit"] = fit
+            paper["p_s_measured_over_fit"] = rates["p_s"] / fit
+        if "p_db" in rates:
+            r_eq = math.sqrt(rates["p_db"] * ar.area_m2 / math.pi)
+            paper["database_radius_m"] = ar.database_radius_m
+            paper["database_radius_equivalent_m"] = r_eq
+            paper["database_area_factor"] = rates["p_db"] / geo["p_db"]
+        entry["paper"] = paper
+        for k in ("ring_crossing_share", "ring_crossing_share_ci", "crossings_per_ring"):
+            if k in m:
+                entry[k] = m[k]
+        for k in ("ring_visit_frequency", "ring_area_share"):
+            if k in m:
+                entry[k] = m[k]
+        analytic_overlay = {"model": {"rates": dict(rates)}}
+        entry["event_mode"] = mode
+        entry["event_note"] = note
+        entry["config"] = {"analytic": analytic_overlay, "event": ev_overlay}
+        entry["overrides"] = {
+            "analytic": _overrides(analytic_overlay),
+            "event": _overrides(ev_overlay),
+        }
+        arenas[arena] = entry
+    doc = {
+        "format": CALIBRATION_FORMAT,
+        "version": __version__,
+        "profile": config["profile"],
+        "confidence": conf,
+        "interval": "Clopper-Pearson: scipy.stats.binomtest(count, exposure).proportion_ci",
+        "arenas": arenas,
+    }
+    _write_text(path, yaml.safe_dump(doc, sort_keys=True, default_flow_style=None))
+    return doc
+
+
+def read_rates(path: str | Path) -> dict[str, Any]:
+    """rates.yaml back, checked to be one."""
+    with open(path) as fh:
+        doc = yaml.safe_load(fh)
+    if not isinstance(doc, Mapping) or doc.get("format") != CALIBRATION_FORMAT:
+        raise ConfigError("rates.yaml", str(path), f"a {CALIBRATION_FORMAT} file")
+    return dict(doc)
+
+
+def rates_rows(calibration: Mapping[str, Any]) -> list[dict[str, Any]]:
+    """rates.csv: measured rates against the geometric ones and the paper's fit, per arena."""
+    rows = []
+    for arena, e in sorted(calibration["arenas"].items()):
+        for name in RATE_NAMES:
+            r = e["rates"].get(name)
+            if r is None:
+                continue
+            fit = e["paper"].get("p_s_fit") if name == "p_s" else None
+            rows.append(
+                {
+                    "arena": arena,
+                    "comm": e["comm"],
+                    "rate": name,
+                    "measured": r["value"],
+                    "ci_low": r["ci_low"],
+                    "ci_high": r["ci_high"],
+                    "runs_ci_low": r["runs_ci_low"],
+                    "runs_ci_high": r["runs_ci_high"],
+                    "dispersion": r["dispersion"],
+                    "count": r["count"],
+                    "exposure_steps": r["exposure_steps"],
+                    "geometric": r["geometric"],
+                    "measured_over_geometric": r["measured_over_geometric"],
+                    "paper_fit": fit,
+                    "measured_over_paper_fit": None if fit is None else r["value"] / fit,
+                }
+            )
+    return rows
+
+
+def _write_text(path: str | Path, text: str) -> None:
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    try:
+        with os.fdopen(fd, "w") as fh:
+            fh.write(text)
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+
+
+# ---------------------------------------------------------------------------------------------
+# The calibrated variant of figures 4 and 6
+
+
+def calibrated_plan(plan: FigurePlan) -> FigurePlan:
+    """The calibrated points of a figure's plan: its event points (default variant) and its
+    analytic points (as_printed / consistent, no override) relabelled ``calibrated``."""
+    panels = []
+    for p in plan.panels:
+        sims = tuple(
+            replace(s, variant="calibrated")
+            for s in p.sims
+            if s.backend == "event" and s.variant == "default"
+        )
+        ana = tuple(
+            replace(a, variant=CALIBRATED_LABEL[a.variant])
+            for a in p.analytic
+            if a.variant in CALIBRATED_LABEL and not a.overrides
+        )
+        panels.append(Panel(p.name, p.kind, p.comm, p.arena, sims, ana))
+    return FigurePlan(plan.name, tuple(panels), plan.notes)
+
+
+def _calibrated_specs(point: SimPoint, ideal: bool) -> list[RunSpec]:
+    return [
+        RunSpec(
+            backend="event",
+            comm=point.comm,  # type: ignore[arg-type]
+            arena=point.arena,
+            n_robots=point.n_robots,
+            period_s=point.period_s,
+            duration_s=point.duration_s,
+            seed=point.seed,
+            replica=i,
+            ideal=ideal,
+            overrides=point.overrides,
+        )
+        for i in range(point.runs)
+    ]
+
+
+def _expected_spec(point: SimPoint, ideal: bool) -> dict[str, Any]:
+    return {**point.spec(None if point.runs > 1 else 0), "backend": "event", "ideal": ideal}
+
+
+def run_calibrated(
+    point: SimPoint | Mapping[str, Any],
+    config: Mapping[str, Any],
+    calibration: Mapping[str, Any],
+    out: str | Path,
+    jobs: int = 1,
+) -> None:
+    """Run a calibrated event point (all its replicas) and write its result as ``swarmmap run``
+    does: a batch for several runs, the run itself for one. Seeds are the default point's, so
+    the calibrated and the as-printed runs are paired."""
+    if isinstance(point, Mapping):
+        point = SimPoint(**{**point, "overrides": tuple(point["overrides"])})
+    from swarmmap.config import apply_overrides, validate
+
+    cfg = validate(
+        apply_overrides(
+            calibrated_config(config, calibration, point.arena, "event"), point.overrides
+        )
+    )
+    ideal = calibration["arenas"][point.arena]["event_mode"] == "ideal"
+    specs = _calibrated_specs(point, ideal)
+    results = run_batch(specs, cfg, jobs=jobs)
+    write_json(out, summarise(specs[0], results) if len(results) > 1 else results[0])
+
+
+def write_calibrated_tables(
+    plan_dict: Mapping[str, Any],
+    config: Mapping[str, Any],
+    rates_path: str | Path,
+    run_files: Sequence[str],
+    burn_in_periods: float,
+    table_path: str | Path,
+    runs_path: str | Path,
+) -> None:
+    """The calibrated rows of a figure's two tables (same columns as the figure's own).
+
+    ``plan_dict`` is the figure's pipeline plan; ``run_files`` the calibrated event results in
+    the order of :func:`calibrated_plan`'s event points. The analytic points are evaluated here,
+    each with its arena's calibrated overlay.
+    """
+    from swarmmap.analytic import model_result
+    from swarmmap.config import validate
+
+    calibration = read_rates(rates_path)
+    plan = calibrated_plan(FigurePlan.from_dict(plan_dict))
+    sims = plan.sims
+    if len(sims) != len(run_files):
+        raise ValueError(
+            f"{plan.name}: {len(run_files)} calibrated run files for {len(sims)} points"
+        )
+    runs_of = {}
+    for s, path in zip(sims, run_files, strict=True):
+        ideal = calibration["arenas"][s.arena]["event_mode"] == "ideal"
+        result = read_result(path, _expected_spec(s, ideal))
+        runs_of[s] = list(result.get("runs", [result]))
+    analytic: dict[AnalyticPoint, dict[str, Any]] = {}
+    for a in plan.analytic:
+        cfg = validate(calibrated_config(config, calibration, a.arena, "analytic"))
+        analytic[a] = model_result(
+            cfg,
+            a.comm,
+            a.arena,
+            a.n_robots,
+            period_s=a.period_s,
+            variant=a.model_variant,
+            duration_s=a.duration_s,
+        )
+    table, runs = figure_tables(plan, runs_of, analytic, burn_in_periods)
+    write_table(table_path, TABLE_COLUMNS, table)
+    write_table(runs_path, RUNS_COLUMNS, runs)
+
+
+# ---------------------------------------------------------------------------------------------
+# How far each variant is from the sensor backend
+
+# (backend, table variant) -> summary variant; other series (the paper's P_s fit, --ideal) are
+# in comparison.csv.
+_SUMMARY_VARIANTS = {
+    ("analytic", "as_printed"): "as_printed",
+    ("analytic", "calibrated"): "calibrated",
+    ("analytic", "consistent"): "consistent",
+    ("analytic", "consistent_calibrated"): "consistent_calibrated",
+    ("event", "default"): "as_printed",
+    ("event", "calibrated"): "calibrated",
+}
+
+
+def calibration_summary(
+    rows: Iterable[Mapping[str, Any]], reference_backend: str = "sensor"
+) -> list[dict[str, Any]]:
+    """summary.csv rows: rel_error = (mean - reference mean) / reference mean of the learning
+    time, at every point of the figures' tables where the reference has a mean."""
+    rows = [r for r in rows if r["metric"] == "learning_time_s" and r.get("time_s") is None]
+    ref = {
+        (r["figure"], r["panel"], r["n_robots"]): r["mean"]
+        for r in rows
+        if r["backend"] == reference_backend and r["variant"] == "default" and r["mean"]
+    }
+    out = []
+    for r in rows:
+        variant = _SUMMARY_VARIANTS.get((r["backend"], r["variant"]))
+        key = (r["figure"], r["panel"], r["n_robots"])
+        if variant is None or key not in ref:
+            continue
+        mean = r["mean"]
+        out.append(
+            {
+                "figure": r["figure"],
+                "arena": r["arena"],
+                "comm": r["comm"],
+                "n_robots": r["n_robots"],
+                "backend": r["backend"],
+                "variant": variant,
+                "reference_backend": reference_backend,
+                "rel_error": None if mean is None else (mean - ref[key]) / ref[key],
+            }
+        )
+    order = {v: i for i, v in enumerate(dict.fromkeys(_SUMMARY_VARIANTS.values()))}
+    out.sort(
+        key=lambda d: (d["figure"], d["arena"], d["n_robots"], d["backend"], order[d["variant"]])
+    )
+    return out
+
+
+def write_summary(
+    table_paths: Sequence[str | Path],
+    rates_path: str | Path,
+    summary_path: str | Path,
+    rates_csv_path: str | Path,
+) -> None:
+    """summary.csv from the final figure tables, and rates.csv from rates.yaml."""
+    rows = [r for p in table_paths for r in read_table(p)]
+    write_table(summary_path, SUMMARY_COLUMNS, calibration_summary(rows))
+    write_table(rates_csv_path, RATES_COLUMNS, rates_rows(read_rates(rates_path)))
