@@ -222,16 +222,17 @@ class World:
         start = body.position
         end = start + pymunk.Vec2d(math.cos(angle), math.sin(angle)) * reach
         mask = CAT_WALL if walls_only else CAT_WALL | CAT_ROBOT | CAT_DB
-        filt = pymunk.ShapeFilter(group=i + 1, mask=mask)
-        hit = self.space.segment_query_first(start, end, 0.0, filt)
+        query = pymunk.ShapeFilter(group=i + 1, mask=mask)
+        hit = self.space.segment_query_first(start, end, 0.0, query)
         if hit is None:
             return 0.0, HIT_NONE
         dist = hit.alpha * reach - r
         reading = min(1.0, max(0.0, 1.0 - dist / self.params.ir_range_m))
-        if hit.shape in self.walls:
+        filt = hit.shape.filter
+        if filt.categories == CAT_WALL:
             what = HIT_WALL
-        elif hit.shape is self.database_shape:
+        elif filt.categories == CAT_DB:
             what = HIT_DB
         else:
-            what = self.shapes.index(hit.shape)
+            what = int(filt.group) - 1  # worker i's shape is in group i + 1
         return reading, what
