@@ -7,7 +7,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from swarmmap.memory import STALE, ArrayMemory, Memory
+from swarmmap.memory import STALE, ArrayMemory, Memory, PerfectMemory
 
 N = 8
 
@@ -80,13 +80,13 @@ def test_forget_where_counts_changed_weights():
 
 def test_perfect_learning_takes_what_it_is_told():
     """The ideal mode's rule 3: a newer told entry replaces the hearer's (section 4.1)."""
-    m = ArrayMemory(3, perfect=True)
+    m = PerfectMemory(3)
     assert m.hear(0, 99.0, 2.0)
     assert m.w[0] == 99.0
     assert not m.hear(0, 1.0, 1.0)  # older: ignored, as in rule 3
     assert m.hear(0, 1.0, 3.0)
     assert m.w[0] == STALE
-    other = ArrayMemory(3, perfect=True)
+    other = PerfectMemory(3)
     other.see(1, 4.0)
     other.see(0, 2.0)
     assert m.merge(other)

@@ -172,6 +172,7 @@ def test_database_meeting_merges_then_copies_back():
         m.see(1, 7.0)
         m.forget(1, 8.0)  # newer stale entry: averaged in
         m.see(2, 9.0)
+    sim.known[0], sim._learned[0] = [0, 1, 2], [2]  # w > 0; learned since the last visit
     ref_db.merge(ref_worker)
     ref_worker.copy_from(ref_db)
     sim.visit_database(0, 10)
@@ -203,8 +204,25 @@ def test_relocation_moves_one_object_to_a_free_zone():
     assert sim.obj_at[after[0]] == 0
     assert sim._objmask.sum() == len(after)
     assert sim.workers[0].w.tolist() == w0.tolist()  # memories are not told of the move
-    assert sim._sgen[0] == gen0 + 1  # the object's sighting clock restarts in its new zone
+    assert sim._sgen[0] == gen0  # same sighting rate P_s in every zone: the clock runs on
     assert sim.n_relocation == 1
+
+
+def test_relocation_redraws_the_sighting_clock_when_the_rate_changes():
+    weights = "event.ring_weights.small=[1, 1, 1, 2, 4]"
+    sim = simulation(n=2, period=40.0, duration=400.0, overrides=(weights,))
+    freeze_crossings(sim)
+    ring = sim.rates.ring
+    for _ in range(20):  # until the object changes ring, hence sighting rate
+        old = sim.objects.zones[0]
+        gen = sim._sgen[0]
+        sim.relocate(0, 13.0, 31)
+        new = sim.objects.zones[0]
+        assert sim._sgen[0] == gen + (ring[old] != ring[new])
+    # ring j holds a share w_j / sum(w) of the crossings over an area share (2j + 1) / 25:
+    # the sighting rate goes as the visit density w_j / (2j + 1)
+    ratio = sim.rates.sight[ring == 4][0] / sim.rates.sight[ring == 3][0]
+    assert ratio == pytest.approx((4 / 9) / (2 / 7))
 
 
 def test_relocations_of_a_run_follow_each_objects_period():

@@ -16,7 +16,7 @@ from typing import Final
 
 import numpy as np
 
-__all__ = ["SEEN", "STALE", "ArrayMemory", "Memory", "threshold"]
+__all__ = ["SEEN", "STALE", "ArrayMemory", "Memory", "PerfectMemory", "threshold"]
 
 SEEN: Final = 99.0
 """Weight set by rule 1, learning by seeing."""
@@ -151,46 +151,28 @@ class ArrayMemory(Memory):
     results, entry for entry (tests/test_events_memory.py checks them against :class:`Memory`).
     The event backend merges whole matrices at every database meeting, where numpy is ~10x
     faster than a Python loop; a lone entry costs ~0.05 us against ~0.02 us in a list.
-
-    Parameters
-    ----------
-    n_zones
-        Number of zones.
-    perfect
-        Perfect learning, the probabilistic model's assumption (section 4.1: "when a robot sees
-        the object, it learns its location"): rule 3 takes a newer told entry as told,
-        w = w', instead of averaging. The event backend's ideal mode uses it; the default
-        (False) is rule 3 as section 2.3 prints it.
     """
 
-    __slots__ = ("perfect",)
+    __slots__ = ()
 
-    def __init__(self, n_zones: int, perfect: bool = False) -> None:
+    def __init__(self, n_zones: int) -> None:
         self.w = np.zeros(n_zones)  # type: ignore[assignment]
         self.tau = np.zeros(n_zones)  # type: ignore[assignment]
-        self.perfect = perfect
-
-    def hear(self, zone: int, w_told: float, tau_told: float) -> bool:
-        """Rule 3 (or its perfect-learning variant, w = w'); returns whether the entry changed."""
-        if not self.perfect:
-            return super().hear(zone, w_told, tau_told)
-        if tau_told > self.tau[zone]:
-            self.w[zone] = w_told
-            self.tau[zone] = tau_told
-            return True
-        return False
 
     def merge(self, other: Memory) -> bool:
         """Rule 3 entry by entry, vectorised (see :meth:`Memory.merge`)."""
         w_o = np.asarray(other.w, dtype=float)
         tau_o = np.asarray(other.tau, dtype=float)
         newer = tau_o > self.tau
-        if not newer.any():
+        if not np.count_nonzero(newer):
             return False
-        w = np.asarray(self.w)
-        w[newer] = w_o[newer] if self.perfect else (w[newer] + w_o[newer]) / 2.0
+        np.copyto(self.w, self._told(w_o), where=newer)
         np.copyto(self.tau, tau_o, where=newer)
         return True
+
+    def _told(self, w_o: np.ndarray) -> np.ndarray:
+        """The weights rule 3 gives every entry ((w + w') * 0.5 is (w + w') / 2 to the bit)."""
+        return (self.w + w_o) * 0.5
 
     def copy_from(self, other: Memory) -> None:
         np.copyto(self.w, np.asarray(other.w, dtype=float))
@@ -203,9 +185,9 @@ class ArrayMemory(Memory):
         (entries that were not already STALE).
         """
         w = np.asarray(self.w)
-        hit = crossed & (w > 0.0)
-        changed = int(np.count_nonzero(hit & (w != STALE)))
-        w[hit] = STALE
+        hit = np.logical_and(crossed, w > 0.0)
+        changed = int(np.count_nonzero(hit)) - int(np.count_nonzero(w[hit] == STALE))
+        np.copyto(w, STALE, where=hit)
         np.copyto(self.tau, t, where=hit)
         return changed
 
@@ -224,8 +206,9 @@ class ArrayMemory(Memory):
         positive = w[w > 0.0]
         if positive.size == 0:
             return None
-        hi, lo = float(positive.max()), float(positive.min())
-        return ((hi - lo) / 2.0 + float(positive.sum()) / positive.size) / 2.0
+        hi = float(np.maximum.reduce(positive))
+        lo = float(np.minimum.reduce(positive))
+        return ((hi - lo) / 2.0 + float(np.add.reduce(positive)) / positive.size) / 2.0
 
     def _known_mask(self) -> np.ndarray | None:
         h = self.threshold()
@@ -245,3 +228,22 @@ class ArrayMemory(Memory):
         occupied = sorted(set(object_zones))
         correct = int(np.count_nonzero(mask[occupied])) if occupied else 0
         return correct, n_known - correct
+
+
+class PerfectMemory(ArrayMemory):
+    """ArrayMemory with perfect learning, the probabilistic model's assumption (section 4.1:
+    "when a robot sees the object, it learns its location"): rule 3 takes a newer told entry
+    as told, w = w', instead of averaging. The event backend's ideal mode uses it."""
+
+    __slots__ = ()
+
+    def hear(self, zone: int, w_told: float, tau_told: float) -> bool:
+        """Rule 3 with perfect learning: if tau' > tau then w = w', tau = tau'."""
+        if tau_told > self.tau[zone]:
+            self.w[zone] = w_told
+            self.tau[zone] = tau_told
+            return True
+        return False
+
+    def _told(self, w_o: np.ndarray) -> np.ndarray:
+        return w_o

@@ -44,7 +44,7 @@ from swarmmap.events.draws import (
 )
 from swarmmap.events.radio import resolve_global, resolve_local
 from swarmmap.events.zones import event_options, zone_rates
-from swarmmap.memory import SEEN, STALE, ArrayMemory
+from swarmmap.memory import SEEN, STALE, ArrayMemory, PerfectMemory
 from swarmmap.scenario import Scenario, Streams
 from swarmmap.trace import DatabaseTrace, Outcome
 
@@ -63,6 +63,8 @@ __all__ = [
 RELOCATION, SIGHTING, CROSSING, RADIO, MEETING, DATABASE = 0.0, 0.125, 0.25, 0.375, 0.5, 0.625
 _END = 0.0625
 """Phase at which a run of K steps stops: after step K + 1's relocations, before anything else."""
+_PROGRESS = 0.875
+"""Phase of the progress callback (``Scenario.progress``): after every event of its step."""
 
 EVENT_TYPES = (
     "crossing",
@@ -120,11 +122,13 @@ class Simulation:
         self.obj_at = [-1] * nz
         for i, z in enumerate(self.objects.zones):
             self.obj_at[z] = i
-        self.database = ArrayMemory(nz, perfect=self.ideal)
-        self.workers = [ArrayMemory(nz, perfect=self.ideal) for _ in range(n)]
+        memory = PerfectMemory if self.ideal else ArrayMemory
+        self.database = memory(nz)
+        self.workers = [memory(nz) for _ in range(n)]
         # Zones with w > 0 of each worker and of the database, for the meetings' random entry.
         self.known: list[list[int]] = [[] for _ in range(n)]
         self.db_known: list[int] = []
+        self._learned: list[list[int]] = [[] for _ in range(n)]  # w > 0 since the last visit
         self.trace = DatabaseTrace(self.n_objects)
         self.env = simpy.Environment()
         self.stop_when_learned = scenario.duration_s is None
@@ -158,7 +162,10 @@ class Simulation:
         self._ones_l = [0] * nz
         self._trials_l = [0] * nz
         self._ones_a = np.zeros(nz)
-        self._trials_a = np.zeros(nz)
+        self._trials_a = np.zeros(nz)  # (trials + 1) per crossed interval: ones are subtracted
+        self._span, self._x = np.zeros(nz), np.zeros(nz)
+        self._crossed = np.zeros(nz, dtype=bool)
+        self._free = ~self._objmask
         self._ones_b = [[0] * rates.n_rings for _ in range(2)]
         self._trials_b = [[0] * rates.n_rings for _ in range(2)]
         # Explicitly scheduled crossings (global communication, broadcast forgetting).
@@ -203,7 +210,7 @@ class Simulation:
         kind = 1 if self.obj_at[z] >= 0 else 0
         j = self._ring[z]
         self._ones_b[kind][j] += self._ones_l[z] + int(self._ones_a[z])
-        self._trials_b[kind][j] += self._trials_l[z] + int(self._trials_a[z])
+        self._trials_b[kind][j] += self._trials_l[z] + int(self._trials_a[z] - self._ones_a[z])
         self._ones_l[z] = self._trials_l[z] = 0
         self._ones_a[z] = self._trials_a[z] = 0.0
 
@@ -218,38 +225,45 @@ class Simulation:
         Steps base+1..acc each held one with probability p (the zone's lazy rate), independently;
         looking back from ``acc``, the last one is G - 1 steps before it, G ~ Geometric(p),
         if G <= acc - base. Only the last matters: rule 2 sets w = 1 and tau = t whatever w was
-        (if w > 0). The crossings before it are counted at the end (binomially).
+        (if w > 0). The crossings before it, and those of an interval in which a crossing
+        changes nothing (w = 0, or an occupied zone in the ideal mode), are each a Bernoulli(p)
+        trial, counted binomially at the end.
         """
         row = self._base_rows[r]
         span = acc - int(row[z])
         if span <= 0:
             return
+        row[z] = acc
+        mem = self.workers[r]
+        w = mem.w[z]
+        if w == 0.0 or (self.ideal and self.obj_at[z] >= 0):
+            self._trials_l[z] += span
+            return
         x = self._exp() * self._inv_list[z]
         if x < span:
             back = int(x)
-            if not (self.ideal and self.obj_at[z] >= 0):
-                mem = self.workers[r]
-                w = mem.w[z]
-                if w > 0.0 and w != STALE:
-                    self.n_forgetting += 1
-                mem.forget(z, acc - back)
+            if w != STALE:
+                self.n_forgetting += 1
+            mem.forget(z, float(acc - back))
             self._ones_l[z] += 1
             self._trials_l[z] += span - 1 - back
-        row[z] = acc
 
     def settle_all(self, r: int, acc: int) -> None:
-        """:meth:`settle` for every lazy zone of robot r at once (vectorised)."""
+        """:meth:`settle` for every lazy zone of robot r at once (vectorised, same law)."""
         base = self._base_rows[r]
-        span = acc - base
-        x = self._exp_rows() * self._inv
-        crossed = x < span
-        if crossed.any():
-            back = np.floor(x)
-            hit = crossed & ~self._objmask if self.ideal else crossed
-            self.n_forgetting += self.workers[r].forget_where(hit, acc - back)
-            self._ones_a += crossed
-            self._trials_a += np.where(crossed, span - 1 - back, 0.0)
-        np.maximum(base, acc, out=base)
+        span, x, crossed = self._span, self._x, self._crossed
+        np.subtract(acc, base, out=span)
+        np.multiply(self._exp_rows(), self._inv, out=x)
+        np.less(x, span, out=crossed)
+        if np.count_nonzero(crossed):
+            np.floor(x, out=x)  # steps back from acc to the last crossing
+            np.subtract(span, x, out=span)  # trials before it, plus one
+            np.add(self._trials_a, span, out=self._trials_a, where=crossed)
+            np.add(self._ones_a, crossed, out=self._ones_a)
+            np.subtract(acc, x, out=x)  # the last crossing's step
+            hit = np.logical_and(crossed, self._free) if self.ideal else crossed
+            self.n_forgetting += self.workers[r].forget_where(hit, x)
+        np.maximum(base, acc, out=base)  # (a scheduled zone keeps NEVER)
 
     def _update_active(self, r: int, z: int, step: int, phase: float) -> None:
         """Global communication with broadcast forgetting: schedule the crossings of a zone
@@ -282,6 +296,7 @@ class Simulation:
         mem = self.workers[r]
         if self.local and mem.w[z] == 0.0:
             self.known[r].append(z)
+            self._learned[r].append(z)
         mem.see(z, float(step))
         self.n_sighting += 1
         self._broadcast(r, z, SEEN, float(step), step)
@@ -291,8 +306,9 @@ class Simulation:
     def hear(self, r: int, z: int, w: float, tau: float, step: int, phase: float) -> None:
         """Robot r is told (z, w, tau): rule 3 (the caller has settled the entry)."""
         mem = self.workers[r]
-        if self.local and mem.w[z] == 0.0:
-            self.known[r].append(z)  # tau >= 1 > 0 = mem.tau[z]: the entry will change
+        if self.local and mem.w[z] == 0.0:  # tau >= 1 > 0 = mem.tau[z]: the entry will change
+            self.known[r].append(z)
+            self._learned[r].append(z)
         mem.hear(z, w, tau)
         if self.forget_broadcast and not self.plain:
             self._update_active(r, z, step, phase)
@@ -344,16 +360,17 @@ class Simulation:
         """Robots i and j meet: each tells the other one entry chosen among its w > 0 ones
         (point to point, never lost); both are chosen before either is heard."""
         self.n_meeting += 1
+        known, workers, settle = self.known, self.workers, self.settle
         told = []
         for a, b in ((i, j), (j, i)):
-            entries = self.known[a]
+            entries = known[a]
             if entries:
                 z = entries[int(self._u_radio() * len(entries))]
-                self.settle(a, z, step)
-                mem = self.workers[a]
-                told.append((b, z, float(mem.w[z]), float(mem.tau[z])))
+                settle(a, z, step)
+                mem = workers[a]
+                told.append((b, z, mem.w[z], mem.tau[z]))
         for b, z, w, tau in told:
-            self.settle(b, z, step)
+            settle(b, z, step)
             self.hear(b, z, w, tau, step, MEETING)
 
     def miss(self, r: int, z: int, step: int) -> bool:
@@ -396,17 +413,16 @@ class Simulation:
         self.n_db += 1
         self.settle_all(r, step)
         worker, db = self.workers[r], self.database
-        newer = worker.tau > db.tau
-        if newer.any():
-            weight_changes = bool(np.any(worker.w[newer] != db.w[newer]))
-            fresh = np.flatnonzero(newer & (db.w == 0.0))
-            db.merge(worker)
-            if fresh.size:
-                self.db_known.extend(fresh.tolist())
-            if weight_changes:
-                self._score(step, step * self.step_s)
+        # The worker's w > 0 zones are the database's at its last visit (a subset of the
+        # database's now) and those it learned since: only these can be new to the database.
+        fresh = [z for z in self._learned[r] if db.w[z] == 0.0]
+        if db.merge(worker):
+            # (Nearly every merge moves some weight, so the score is not worth guarding.)
+            self.db_known.extend(fresh)
+            self._score(step, step * self.step_s)
         worker.copy_from(db)
         self.known[r] = list(self.db_known)
+        self._learned[r] = []
 
     def relocate(self, i: int, t_s: float, step: int) -> None:
         """Object i moves at ``t_s`` seconds, in step ``step`` (phase 0)."""
@@ -424,6 +440,7 @@ class Simulation:
         self._flush_zone(new)
         self.obj_at[old], self.obj_at[new] = -1, i
         self._objmask[old], self._objmask[new] = False, True
+        self._free[old], self._free[new] = True, False
         self._set_lazy_rate(old)
         self._set_lazy_rate(new)
         if lazy and self.forget_broadcast:
@@ -434,7 +451,9 @@ class Simulation:
                         self._cgen[idx] += 1
                         self._schedule_crossing(r, z, step)
                     self._update_active(r, z, step, RELOCATION)
-        if lazy and not self.ideal:  # the sighting rate is the new zone's
+        if lazy and not self.ideal and self._sight_p[new] != self._sight_p[old]:
+            # The sighting rate is the new zone's (with ring weights; under uniform coverage
+            # it is P_s everywhere, and the clock runs on: memoryless).
             src = self._geo("sensing", self._sight_p[new])
             for r in range(self.n_robots):
                 idx = r * self.n_objects + i
@@ -543,6 +562,17 @@ class Simulation:
                 self._timer(visit() + DATABASE, self._on_database, r)
         self._relocations = self.objects.relocation_times(self.scenario.end_s)
         self._next_relocation()
+        if self.scenario.progress is not None:
+            self._last = math.floor(self.scenario.end_s / self.step_s + 1e-9)
+            self._every = max(1, self._last // 1000)
+            self._timer(self._every + _PROGRESS, self._on_progress, self._every)
+
+    def _on_progress(self, ev: Timeout) -> None:
+        # No draw and no state: a run's outcome is the same with or without a progress bar.
+        step = ev._value
+        self.scenario.progress(step * self.step_s)  # type: ignore[misc]
+        if step + self._every <= self._last:
+            self._timer(step + self._every + _PROGRESS, self._on_progress, step + self._every)
 
     def _finish_counts(self) -> list[int]:
         """Crossings per ring: scheduled ones, plus the lazily drawn ones (section: settle)."""

@@ -93,16 +93,20 @@ class ZoneRates:
 
 
 def _crossing(zones: ZoneGrid, area_m2: float, weights: Sequence[float] | None, field: str):
+    """Ring of each zone, number of rings, crossing probability, and the visit density
+    (crossing probability over the zone's share of the area: exactly 1 for uniform coverage)."""
     ring, n_rings = ring_index(zones)
+    area_share = np.asarray(zones.areas_m2) / area_m2
     if weights is None:
-        return ring, n_rings, np.asarray(zones.areas_m2) / area_m2
+        return ring, n_rings, area_share, np.ones(zones.n_zones)
     if len(weights) != n_rings:
         raise ConfigError(
             field, list(weights), f"null or a list of {n_rings} numbers > 0, one per ring"
         )
     share = np.asarray(weights, dtype=float) / float(np.sum(weights))
     per_ring = np.bincount(ring, minlength=n_rings)
-    return ring, n_rings, share[ring] / per_ring[ring]
+    cross = share[ring] / per_ring[ring]
+    return ring, n_rings, cross, cross / area_share
 
 
 def zone_rates(scenario: Scenario, ring_weights: Sequence[float] | None = None) -> ZoneRates:
@@ -117,7 +121,7 @@ def zone_rates(scenario: Scenario, ring_weights: Sequence[float] | None = None) 
     arena = scenario.arena
     zones = arena.zones
     field = f"event.ring_weights.{arena.name}"
-    ring, n_rings, cross = _crossing(zones, arena.area_m2, ring_weights, field)
+    ring, n_rings, cross, density = _crossing(zones, arena.area_m2, ring_weights, field)
     p_s = scenario.primitives.p_s
     see = np.minimum(1.0, p_s * arena.area_m2 / np.asarray(zones.areas_m2))
     if scenario.ideal:
@@ -136,7 +140,10 @@ def zone_rates(scenario: Scenario, ring_weights: Sequence[float] | None = None) 
                 " now): a robot crossing a zone sees its object with probability"
                 " P_s * A / S_zone <= 1; or use --ideal",
             )
-        sight = cross * see
+        # cross * see, written P_s * density so that every zone of a uniformly covered arena
+        # has the same sighting rate, P_s, to the last bit (a relocated object's sighting
+        # clock then runs on, memoryless, instead of being redrawn).
+        sight = np.where(zones.usable, p_s * density, cross * see)
         with np.errstate(divide="ignore", invalid="ignore"):
             miss = np.where(sight < 1.0, cross * (1.0 - see) / (1.0 - sight), 0.0)
     ro = [np.ascontiguousarray(a) for a in (ring, cross, see, sight, miss)]
