@@ -10,6 +10,8 @@ Snakemake's ``config`` object; the Snakefile calls :func:`validate` like every o
 from __future__ import annotations
 
 import copy
+import math
+import re
 from collections.abc import Iterable, Mapping
 from functools import cache
 from importlib import resources
@@ -31,6 +33,26 @@ __all__ = [
 ]
 
 SCHEMA_PATH = Path(str(resources.files("swarmmap") / "data" / "config.schema.yaml"))
+
+
+class _Loader(yaml.SafeLoader):
+    """A SafeLoader that also reads ``1e-3``, ``1.0e5`` and ``-2E+7`` as numbers.
+
+    YAML 1.1 (PyYAML's) wants a dot and a signed exponent (``1.0e-3``) and reads the others as
+    text, so ``--set run.sample_dt_s=1e-3`` was refused as the string '1e-3'. YAML 1.2 reads
+    them as floats, as Python does.
+    """
+
+
+_Loader.add_implicit_resolver(
+    "tag:yaml.org,2002:float",
+    re.compile(r"^[-+]?(?:[0-9][0-9_]*(?:\.[0-9_]*)?|\.[0-9][0-9_]*)[eE][-+]?[0-9]+$"),
+    list("-+0123456789."),
+)
+
+
+def _yaml_load(text: str) -> Any:
+    return yaml.load(text, Loader=_Loader)
 
 
 def _extend_with_defaults(validator_class: Any) -> Any:
@@ -82,8 +104,25 @@ def _describe(error: Any) -> str:
         ):
             if key in s:
                 bounds.append(f"{sym} {s[key]}")
-        return f"{kind} {' and '.join(bounds)}".strip()
+        text = f"{kind} {' and '.join(bounds)}".strip()
+        if (
+            error.validator == "type"
+            and isinstance(error.instance, str)
+            and _numeric(error.instance)
+        ):
+            # Snakemake reads a config file as YAML 1.1, where 1e-3 is text, not a number.
+            text += (
+                f" (YAML 1.1 reads {error.instance} as text: write it as {float(error.instance)!r})"
+            )
+        return text
     return error.message
+
+
+def _numeric(text: str) -> bool:
+    try:
+        return math.isfinite(float(text))
+    except ValueError:
+        return False
 
 
 def _field_of(error: Any) -> tuple[str, Any]:
@@ -129,7 +168,7 @@ def parse_override(text: str) -> tuple[list[str], Any]:
             "--set", text, "key=value with a dotted config key, e.g. model.p_s_scale=1.2"
         )
     try:
-        value = yaml.safe_load(raw) if raw.strip() else None
+        value = _yaml_load(raw) if raw.strip() else None
     except yaml.YAMLError:
         raise ConfigError(key, raw, "a YAML scalar or list") from None
     return key.split("."), value
@@ -166,7 +205,7 @@ def _read_yaml(path: Path) -> Any:
     except OSError as exc:
         raise ConfigError("--config", str(path), f"a readable YAML file ({exc.strerror})") from None
     try:
-        return yaml.safe_load(text)
+        return _yaml_load(text)
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         where = f" at line {mark.line + 1}" if mark is not None else ""
