@@ -31,6 +31,9 @@ from swarmmap.trace import Outcome
 __all__ = [
     "BACKENDS",
     "COMMS",
+    "MAX_RELOCATIONS",
+    "MAX_SAMPLES",
+    "MAX_STEPS",
     "RunSpec",
     "derive_seed",
     "object_phases",
@@ -45,6 +48,12 @@ __all__ = [
 BACKENDS = ("event", "sensor")
 COMMS = ("local", "global")
 RUN_FORMAT = "swarmmap-run/1"
+# A run's size, refused up front beyond these (issue 7: a finite-looking flag such as
+# --duration 1e300 or --period 1e-300 must not hang or exhaust memory). The paper's longest run
+# (big arena, 5000 P at P = 420 s) is 2.4e6 steps, 2.1e6 samples and 2.1e5 relocations.
+MAX_STEPS = 10**9
+MAX_SAMPLES = 10**7
+MAX_RELOCATIONS = 10**8
 BATCH_FORMAT = "swarmmap-batch/1"
 
 
@@ -126,11 +135,13 @@ def scenario_for(spec: RunSpec, config: Mapping[str, Any]) -> Scenario:
     check_objects(arena, n_objects)
     constants = constants_from_config(config)
     run_cfg = config["run"]
+    prim = primitives(arena, constants)
+    _check_size(spec, prim.step_s, n_objects, run_cfg)
     return Scenario(
         comm=spec.comm,
         arena=arena,
         constants=constants,
-        primitives=primitives(arena, constants),
+        primitives=prim,
         n_robots=spec.n_robots,
         n_objects=n_objects,
         period_s=spec.period_s,
@@ -140,6 +151,34 @@ def scenario_for(spec: RunSpec, config: Mapping[str, Any]) -> Scenario:
         ideal=spec.ideal,
         options=config.get(spec.backend, {}),
     )
+
+
+def _check_size(spec: RunSpec, step_s: float, n_objects: int, run_cfg: Mapping[str, Any]) -> None:
+    """Refuse a run too long to finish: model steps, regular samples, relocations (MAX_*)."""
+    end_s = run_cfg["static_cap_s"] if spec.duration_s is None else spec.duration_s
+    flag = "run.static_cap_s" if spec.duration_s is None else "--duration"
+    if end_s / step_s > MAX_STEPS:
+        raise ConfigError(
+            flag,
+            end_s,
+            f"at most {MAX_STEPS:.0e} model steps of {step_s:.3g} s, i.e. "
+            f"<= {MAX_STEPS * step_s:.3g} s",
+        )
+    dt = run_cfg["sample_dt_s"]
+    if end_s / dt > MAX_SAMPLES:
+        raise ConfigError(
+            flag,
+            end_s,
+            f"at most {MAX_SAMPLES:.0e} samples of run.sample_dt_s = {dt:g} s, i.e. "
+            f"<= {MAX_SAMPLES * dt:.3g} s (or a larger run.sample_dt_s)",
+        )
+    if spec.period_s is not None and n_objects * end_s / spec.period_s > MAX_RELOCATIONS:
+        raise ConfigError(
+            "--period",
+            spec.period_s,
+            f"at least {n_objects * end_s / MAX_RELOCATIONS:.3g} s "
+            f"({MAX_RELOCATIONS:.0e} relocations of {n_objects} objects over {end_s:g} s at most)",
+        )
 
 
 def object_phases(spec: RunSpec, config: Mapping[str, Any]) -> list[float]:
@@ -172,9 +211,19 @@ def _backend(name: str) -> Callable[[Scenario, Streams], Outcome]:
     return sensor.simulate
 
 
-def run(spec: RunSpec, config: Mapping[str, Any]) -> dict[str, Any]:
-    """Simulate one run and return its result (the JSON contract of DESIGN.md)."""
+def run(
+    spec: RunSpec,
+    config: Mapping[str, Any],
+    progress: Callable[[float], None] | None = None,
+) -> dict[str, Any]:
+    """Simulate one run and return its result (the JSON contract of DESIGN.md).
+
+    ``progress``, if given, is called now and then with the simulated seconds reached (the
+    CLI's progress bar of a single run); the result does not depend on it.
+    """
     scenario = scenario_for(spec, config)
+    if progress is not None:
+        scenario = replace(scenario, progress=progress)
     ss = seed_sequence(spec)
     outcome = _backend(spec.backend)(scenario, Streams.from_seed_sequence(ss))
     trace = outcome.trace
@@ -262,14 +311,18 @@ def dumps(result: Mapping[str, Any]) -> str:
 
 
 def write_json(path: str | Path, result: Mapping[str, Any]) -> None:
-    """Write ``result`` to ``path`` atomically: a temp file in the same folder, then rename."""
+    """Write ``result`` to ``path`` atomically: a temp file in the same folder, then rename.
+
+    The bytes are :func:`dumps`'s, streamed to the file: a paper-length run's 2e6 samples
+    would otherwise be held a second time as one string and its pieces (~300 MiB, issue 7).
+    """
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    text = dumps(result)
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
     try:
         with os.fdopen(fd, "w") as fh:
-            fh.write(text)
+            json.dump(result, fh, sort_keys=True, indent=1, allow_nan=False)
+            fh.write("\n")
             fh.flush()
             os.fsync(fh.fileno())
         os.replace(tmp, path)

@@ -6,7 +6,7 @@ from a run's specification and a validated config.
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from typing import Any, Literal
 
@@ -59,6 +59,9 @@ class Scenario:
         false forgetting.
     options
         The backend's own validated config section (``event`` or ``sensor``), or empty.
+    progress
+        If given, called now and then with the simulated time reached [s] (a progress bar);
+        it must not change the run: same scenario and streams, same outcome, with or without.
     """
 
     comm: Literal["local", "global"]
@@ -73,6 +76,7 @@ class Scenario:
     sample_dt_s: float
     ideal: bool
     options: Mapping[str, Any]
+    progress: Callable[[float], None] | None = None
 
     @property
     def end_s(self) -> float:

@@ -17,7 +17,14 @@ __all__ = ["Parser", "add_world_flags", "config_from_args", "positive_float", "p
 class Parser(argparse.ArgumentParser):
     """An ArgumentParser whose errors are one line (no usage block) and exit status 2."""
 
+    def parse_args(self, args: Any = None, namespace: Any = None) -> Any:
+        ns, extra = self.parse_known_args(args, namespace)
+        if extra:  # quoted, so that an empty or blank stray argument is visible
+            self.error("unrecognized arguments: " + " ".join(repr(a) for a in extra))
+        return ns
+
     def error(self, message: str) -> NoReturn:
+        message = message.replace("\n", "\\n")  # a value with a newline: still one line
         print(f"{self.prog}: error: {message}", file=sys.stderr)
         sys.exit(2)
 

@@ -4,7 +4,9 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
+from pathlib import Path
 from typing import Any
 
 from tqdm import tqdm
@@ -21,6 +23,7 @@ from swarmmap.experiment import (
     BACKENDS,
     RunSpec,
     dumps,
+    run,
     run_batch,
     scenario_for,
     summarise,
@@ -99,11 +102,51 @@ def _progress(it: Any, n: int) -> Any:
     return tqdm(it, total=n, unit="run", file=sys.stderr, disable=None if n > 1 else True)
 
 
+def _check_out(out: str) -> None:
+    """Refuse an ``--out`` that cannot be written, before any work (not after the run)."""
+    path = Path(out)
+    if path.is_dir():
+        raise ConfigError("--out", out, "a file path (this is a directory)")
+    parent = path.parent
+    while not parent.exists():
+        parent = parent.parent
+    if not parent.is_dir():
+        raise ConfigError("--out", out, f"a path in a folder ({parent} is not a directory)")
+    if not os.access(parent, os.W_OK | os.X_OK):
+        raise ConfigError("--out", out, f"a path in a folder you can write ({parent} is not)")
+
+
+def _run_one(spec: RunSpec, config: dict[str, Any]) -> dict[str, Any]:
+    """One run, with a bar of simulated seconds on stderr when it is a terminal."""
+    end_s = spec.duration_s or config["run"]["static_cap_s"]
+    # disable=None: no bar when stderr is not a terminal (pipeline jobs, logs, tests).
+    bar = tqdm(
+        total=end_s,
+        unit="s",
+        unit_scale=True,
+        desc="simulated",
+        file=sys.stderr,
+        disable=None,
+        leave=False,
+    )
+
+    def advance(t_s: float) -> None:
+        bar.update(t_s - bar.n)
+
+    with bar:
+        return run(spec, config, progress=None if bar.disable else advance)
+
+
 def main(args: argparse.Namespace) -> int:
     config = config_from_args(args)
     specs = _specs(args)
     scenario_for(specs[0], config)  # every value checked before any work
-    results = run_batch(specs, config, jobs=args.jobs, progress=_progress)
+    if args.out:
+        _check_out(args.out)
+    if len(specs) == 1:
+        results = [_run_one(specs[0], config)]
+    else:
+        results = run_batch(specs, config, jobs=args.jobs, progress=_progress)
     out = (
         results[0]
         if len(results) == 1 and args.replica is not None
