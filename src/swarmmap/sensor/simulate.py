@@ -297,10 +297,13 @@ class Simulation:
         dt = self.params.control_dt_s
         n_cycles = int(sc.end_s / dt + 1e-9)
         until_learned = sc.duration_s is None
+        progress, every = sc.progress, max(1, n_cycles // 1000)
         while self.cycles < n_cycles:
             if until_learned and self.trace.learned:
                 break
             self.step()
+            if progress is not None and self.cycles % every == 0:
+                progress(self.t)  # a progress bar: no draw, no state
         if until_learned and self.trace.learned:
             duration = float(self.trace.learning_time_s or 0.0)
             capped = False
