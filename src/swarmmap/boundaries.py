@@ -38,6 +38,7 @@ __all__ = [
     "EDGE_COLUMNS",
     "SURFACE_COLUMNS",
     "analytic_surface",
+    "boundary_tables",
     "crossing_period",
     "event_specs",
     "event_surface",
@@ -331,6 +332,35 @@ def region_edges(
             }
         )
     return out
+
+
+def boundary_tables(
+    config: Mapping[str, Any], surface_path: str, edges_path: str, jobs: int = 1
+) -> None:
+    """tables/boundaries.csv (the analytic fine grid and the event coarse grid of every
+    panel of ``beyond.boundaries``) and tables/boundaries_edges.csv (:func:`region_edges`)."""
+    from swarmmap.tables import write_table
+
+    b = config["beyond"]["boundaries"]
+    rows: list[dict[str, Any]] = []
+    for comm in b["comms"]:
+        for arena in b["arenas"]:
+            lo, hi = b["periods_s"][arena]
+            rows += analytic_surface(
+                config,
+                comm,
+                arena,
+                range(1, int(b["max_robots"]) + 1),
+                log_grid(lo, hi, int(b["n_periods"])),
+                b["variant"],
+            )
+    for comm in b["comms"]:
+        for arena in b["arenas"]:
+            lo, hi = b["periods_s"][arena]
+            periods = log_grid(lo, hi, int(b["event_n_periods"]))
+            rows += event_surface(config, comm, arena, b["event_robots"], periods, jobs)
+    write_table(surface_path, SURFACE_COLUMNS, rows)
+    write_table(edges_path, EDGE_COLUMNS, region_edges(rows, *_thresholds(config)))
 
 
 def _sd(x: Sequence[float]) -> float | None:

@@ -36,6 +36,7 @@ strings (``overrides.analytic`` / ``overrides.event``) and config overlays (``co
 from __future__ import annotations
 
 import copy
+import html
 import math
 import os
 import tempfile
@@ -66,6 +67,7 @@ __all__ = [
     "MeasurementPoint",
     "RateEstimate",
     "calibrated_config",
+    "calibrated_figure",
     "calibrated_plan",
     "calibration_summary",
     "deep_merge",
@@ -73,9 +75,11 @@ __all__ = [
     "measurement_points",
     "proportion_ci",
     "rate_counts",
+    "rates_from_files",
     "rates_rows",
     "read_rates",
     "run_calibrated",
+    "summary_html",
     "write_calibrated_tables",
     "write_rates",
     "write_summary",
@@ -559,6 +563,24 @@ def write_rates(
     return doc
 
 
+def rates_from_files(
+    run_files: Sequence[str | Path],
+    points: Sequence[MeasurementPoint | Mapping[str, Any]],
+    config: Mapping[str, Any],
+    rates_path: str | Path,
+    rates_csv_path: str | Path,
+) -> dict[str, Any]:
+    """Read the measurement runs (each checked against its point's spec), write rates.yaml and
+    rates.csv (:func:`rates_rows`)."""
+    results = []
+    for path, point in zip(run_files, points, strict=True):
+        p = point if isinstance(point, MeasurementPoint) else MeasurementPoint(**point)
+        results.append(read_result(path, p.expected_spec()))
+    doc = write_rates(results, config, rates_path)
+    write_table(rates_csv_path, RATES_COLUMNS, rates_rows(doc))
+    return doc
+
+
 def read_rates(path: str | Path) -> dict[str, Any]:
     """rates.yaml back, checked to be one."""
     with open(path) as fh:
@@ -682,6 +704,29 @@ def run_calibrated(
     write_json(out, summarise(specs[0], results) if len(results) > 1 else results[0])
 
 
+def calibrated_figure(
+    plan_dict: Mapping[str, Any],
+    config: Mapping[str, Any],
+    rates_path: str | Path,
+    run_files: Sequence[str | Path],
+    burn_in_periods: float,
+    table_path: str | Path,
+    runs_path: str | Path,
+    jobs: int = 1,
+) -> None:
+    """A figure's calibrated variant: run its calibrated event points (one result file each,
+    in :func:`calibrated_plan` order) and write its calibrated table rows."""
+    calibration = read_rates(rates_path)
+    sims = calibrated_plan(FigurePlan.from_dict(plan_dict)).sims
+    if len(sims) != len(run_files):
+        raise ValueError(f"{len(run_files)} result files for {len(sims)} calibrated points")
+    for point, path in zip(sims, run_files, strict=True):
+        run_calibrated(point, config, calibration, path, jobs)
+    write_calibrated_tables(
+        plan_dict, config, rates_path, run_files, burn_in_periods, table_path, runs_path
+    )
+
+
 def write_calibrated_tables(
     plan_dict: Mapping[str, Any],
     config: Mapping[str, Any],
@@ -781,13 +826,79 @@ def calibration_summary(
     return out
 
 
+def _cell(x: Any, spec: str = ".3g") -> str:
+    if x is None or (isinstance(x, float) and not math.isfinite(x)):
+        return "–"
+    return format(x, spec) if isinstance(x, float) else html.escape(str(x))
+
+
+def summary_html(summary: Sequence[Mapping[str, Any]], calibration: Mapping[str, Any]) -> str:
+    """The report's calibration section: the measured rates against the paper's, and each
+    variant's distance from the sensor backend (median and largest |rel_error| per series)."""
+    out = [
+        "<h3>Rates measured by the sensor backend</h3>",
+        f"<p>Pooled over the measurement runs; interval: {calibration['confidence']:g} "
+        "Clopper-Pearson (and the t interval of the per-run rates). Geometric: the paper's S/A "
+        "(section 3.1). Paper's fit: P<sub>s</sub> &times; 1.2 (section 5.1); for P<sub>db</sub> "
+        "the paper enlarged S<sub>db</sub> by an unstated amount (section 4.1): the factor below "
+        "is the one the measured rate implies.</p>",
+        "<table><tr><th>arena</th><th>rate</th><th>measured</th><th>interval</th>"
+        "<th>between runs</th><th>geometric</th><th>measured / geometric</th>"
+        "<th>measured / paper's fit</th></tr>",
+    ]
+    for r in rates_rows(calibration):
+        runs_ci = (
+            f"[{_cell(r['runs_ci_low'])}, {_cell(r['runs_ci_high'])}]"
+            if r["runs_ci_low"] is not None
+            else "–"
+        )
+        out.append(
+            f"<tr><td>{r['arena']}</td><td>{r['rate']}</td><td>{_cell(r['measured'])}</td>"
+            f"<td>[{_cell(r['ci_low'])}, {_cell(r['ci_high'])}]</td><td>{runs_ci}</td>"
+            f"<td>{_cell(r['geometric'])}</td><td>{_cell(r['measured_over_geometric'])}</td>"
+            f"<td>{_cell(r['measured_over_paper_fit'])}</td></tr>"
+        )
+    out.append("</table>")
+    for arena, e in sorted(calibration["arenas"].items()):
+        out.append(f"<p>{arena}: event backend {html.escape(e['event_note'])}.</p>")
+    out += [
+        "<h3>Learning time against the sensor backend</h3>",
+        "<p>rel_error = (mean - sensor mean) / sensor mean of the learning time at every point of "
+        "figures 4 and 6 where the sensor backend has a mean.</p>",
+        "<table><tr><th>figure</th><th>arena</th><th>backend</th><th>variant</th><th>points</th>"
+        "<th>median rel_error</th><th>median |rel_error|</th><th>largest |rel_error|</th></tr>",
+    ]
+    groups: dict[tuple, list[float]] = {}
+    for r in summary:
+        key = (r["figure"], r["arena"], r["backend"], r["variant"])
+        groups.setdefault(key, [])
+        if r["rel_error"] is not None:
+            groups[key].append(float(r["rel_error"]))
+    for key, v in groups.items():
+        med = float(np.median(v)) if v else None
+        mabs = float(np.median(np.abs(v))) if v else None
+        big = float(np.max(np.abs(v))) if v else None
+        out.append(
+            "<tr>"
+            + "".join(f"<td>{k}</td>" for k in key)
+            + f"<td>{len(v)}</td><td>{_cell(med, '+.0%')}</td><td>{_cell(mabs, '.0%')}</td>"
+            f"<td>{_cell(big, '.0%')}</td></tr>"
+        )
+    if not groups:
+        out.append('<tr><td colspan="8">no point with a sensor-backend mean</td></tr>')
+    out.append("</table>")
+    return "\n".join(out) + "\n"
+
+
 def write_summary(
     table_paths: Sequence[str | Path],
     rates_path: str | Path,
     summary_path: str | Path,
-    rates_csv_path: str | Path,
+    html_path: str | Path,
 ) -> None:
-    """summary.csv from the final figure tables, and rates.csv from rates.yaml."""
+    """summary.csv (:func:`calibration_summary`) from the final tables of figures 4 and 6, and
+    the report's section (:func:`summary_html`)."""
     rows = [r for p in table_paths for r in read_table(p)]
-    write_table(summary_path, SUMMARY_COLUMNS, calibration_summary(rows))
-    write_table(rates_csv_path, RATES_COLUMNS, rates_rows(read_rates(rates_path)))
+    summary = calibration_summary(rows)
+    write_table(summary_path, SUMMARY_COLUMNS, summary)
+    _write_text(html_path, summary_html(summary, read_rates(rates_path)))

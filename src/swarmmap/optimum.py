@@ -48,6 +48,7 @@ __all__ = [
     "neighbours",
     "one_sided_tests",
     "optimum_tables",
+    "write_optimum",
 ]
 
 CURVE_COLUMNS = (
@@ -308,3 +309,12 @@ def optimum_tables(
                 }
             )
     return curve_rows, test_rows
+
+
+def write_optimum(config: Mapping[str, Any], curves_path: str, tests_path: str, jobs: int = 1):
+    """tables/optimal_team.csv and tables/optimal_team_tests.csv (:func:`optimum_tables`)."""
+    from swarmmap.tables import write_table
+
+    curves, tests = optimum_tables(config, jobs)
+    write_table(curves_path, CURVE_COLUMNS, curves)
+    write_table(tests_path, TEST_COLUMNS, tests)

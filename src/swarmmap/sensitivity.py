@@ -48,6 +48,7 @@ __all__ = [
     "mean_time_s",
     "perturbed",
     "sensitivity_rows",
+    "write_sensitivity",
 ]
 
 PARAMETERS = ("arena_area", "object_area", "radio_range", "database_radius", "n_robots")
@@ -200,3 +201,10 @@ def sensitivity_rows(config: Mapping[str, Any]) -> list[dict[str, Any]]:
                             }
                         )
     return rows
+
+
+def write_sensitivity(config: Mapping[str, Any], path: str) -> None:
+    """tables/sensitivity.csv (:func:`sensitivity_rows`)."""
+    from swarmmap.tables import write_table
+
+    write_table(path, SENSITIVITY_COLUMNS, sensitivity_rows(config))

@@ -1,0 +1,61 @@
+"""Adapter for the rules of workflow/rules/beyond.smk: each calls one library function."""
+
+import contextlib
+
+sm = snakemake  # noqa: F821 (injected by Snakemake's script directive)
+
+
+def main(rule):
+    if rule == "calibration_rates":
+        from swarmmap.calibration import rates_from_files
+
+        rates_from_files(
+            list(sm.input.runs), sm.params.points, sm.params.config, sm.output.rates, sm.output.csv
+        )
+    elif rule == "calibration_figure":
+        from swarmmap.calibration import calibrated_figure
+
+        calibrated_figure(
+            sm.params.plan,
+            sm.params.config,
+            sm.input.rates,
+            sm.params.run_files,
+            sm.params.burn_in_periods,
+            sm.output.table,
+            sm.output.runs,
+            jobs=sm.threads,
+        )
+    elif rule == "calibration_summary":
+        from swarmmap.calibration import write_summary
+
+        write_summary(list(sm.input.tables), sm.input.rates, sm.output.csv, sm.output.html)
+    elif rule == "boundaries_table":
+        from swarmmap.boundaries import boundary_tables
+
+        boundary_tables(sm.params.config, sm.output.surface, sm.output.edges, jobs=sm.threads)
+    elif rule == "optimal_team_table":
+        from swarmmap.optimum import write_optimum
+
+        write_optimum(sm.params.config, sm.output.curves, sm.output.tests, jobs=sm.threads)
+    elif rule == "sensitivity":
+        from swarmmap.sensitivity import write_sensitivity
+
+        write_sensitivity(sm.params.config, sm.output[0])
+    elif rule == "boundaries":
+        from swarmmap.figures import save
+        from swarmmap.figures.beyond import boundaries, read_rows
+
+        fig = boundaries(read_rows(sm.input[0]), sm.params.min_correct, sm.params.max_wrong)
+        save(fig, sm.output.png, sm.output.pdf)
+    elif rule == "optimal_team":
+        from swarmmap.figures import save
+        from swarmmap.figures.beyond import optimal_team, read_rows
+
+        fig = optimal_team(read_rows(sm.input.curves), read_rows(sm.input.tests))
+        save(fig, sm.output.png, sm.output.pdf)
+    else:
+        raise ValueError(f"workflow/scripts/beyond.py: no task for rule {rule!r}")
+
+
+with open(sm.log[0], "w") as log, contextlib.redirect_stderr(log):
+    main(sm.rule)
