@@ -321,6 +321,8 @@ class DynamicModel:
         ``duration_s=None``: the stationary values (an infinitely long run); otherwise over a
         run of that length started with nothing known.
         """
+        if self.n_objects == 0:  # nothing to learn, nothing to go stale (psi divides by N_s)
+            return 0.0, 0.0
         if self.n_free <= 0:
             return self._static_means(duration_s)
         if duration_s is None:
