@@ -64,6 +64,9 @@ FloatArray = NDArray[Any]  # float64 arrays; Any keeps numpy's operator stubs qu
 
 _NEGLIGIBLE = 1e-13  # R below this is taken as 0 (the tail of its integral is below 1e-10 s)
 _MAX_STEPS = 1 << 22
+_MAX_CELLS = 1 << 24
+"""Cells of P / M in a run's mean field (:meth:`DynamicModel._fluid`): 5000 P at the paper's
+P = 420 s in the big arena is 2.4e6; --duration 1e300 asked numpy for an impossible array."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -361,6 +364,13 @@ class DynamicModel:
         m = int(min(4096, max(64, math.ceil(P / dx))))
         cell = P / m
         n_cells = math.ceil(D / cell - 1e-9)
+        if n_cells > _MAX_CELLS:
+            raise ConfigError(
+                "--duration",
+                D,
+                f"at most {_MAX_CELLS * cell:.3g} s at P = {P:g} s "
+                f"({_MAX_CELLS} cells of P/{m} in the run's mean field)",
+            )
         F, R = self.F, self.R
         # kernel: the mean over a move uniform in one cell and a time uniform in a later one
         if self.never_forgets:  # theta falls by (1 - 1/n)^N_s a period: cut below 1e-16
