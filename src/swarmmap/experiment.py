@@ -205,7 +205,7 @@ def _backend(name: str) -> Callable[[Scenario, Streams], Outcome]:
         from swarmmap import sensor
     except ImportError as exc:
         raise SwarmmapError(
-            f"backend sensor needs pymunk ({exc.name} is not installed): "
+            f"backend sensor needs pymunk and numba ({exc.name} is not installed): "
             "pip install 'swarmmap[sensor]'"
         ) from None
     return sensor.simulate
