@@ -15,6 +15,10 @@
    the robots and (through the relocations per step, N_s / P) the period: we measure it at the
    shortest and a middle period over a slice of the run, fit cost/step = a + b / P, and
    extrapolate every run; printed as core-seconds and as wall time on 2 cores.
+
+Times are CPU times of this process (``time.process_time``), so that other work on the machine
+disturbs them less; every figure is also given in units of a bare simpy event measured in the
+same run.
 """
 
 from __future__ import annotations
@@ -50,9 +54,9 @@ def processed(sim: Simulation) -> int:
 
 def timed_run(arena, n_robots, period_s, duration_s, seed=1):
     sim = make(arena, n_robots, period_s, duration_s, seed)
-    t0 = time.perf_counter()
+    t0 = time.process_time()
     out = sim.run()
-    dt = time.perf_counter() - t0
+    dt = time.process_time() - t0
     return dt, processed(sim), out, sim
 
 
@@ -69,10 +73,10 @@ def bare_simpy(probabilities, n_events, seed=2):
 
     for p in probabilities:
         env.process(process(Geometric(rng, p)))
-    t0 = time.perf_counter()
+    t0 = time.process_time()
     while count[0] < n_events:
         env.step()
-    return time.perf_counter() - t0, count[0]
+    return time.process_time() - t0, count[0]
 
 
 def chains(sim: Simulation) -> list[float]:
@@ -121,28 +125,35 @@ FIG5 = {
 
 def figure5(args):
     """Measure cost per step at two periods over a slice, extrapolate the full Figure 5."""
-    total = 0.0
+    total, total_bare = 0.0, 0.0
     print(f"Figure 5 at the paper's durations, measured over {args.slice:.0f} steps per point")
     for arena, (robots, periods) in FIG5.items():
         step_s = make(arena, 1, periods[0], 10.0).step_s
         for n in robots:
-            cost = {}
+            cost, bare = {}, []
             for p in (periods[0], periods[7]):
                 dur = min(5000 * p, args.slice * step_s)
-                dt, _, out, _ = timed_run(arena, n, p, dur)
+                dt, events, out, sim = timed_run(arena, n, p, dur)
                 cost[p] = dt / out.extra["steps"]
+                bare_dt, bare_n = bare_simpy(chains(sim), min(events, 200000))
+                bare.append(bare_dt / bare_n)
             (p0, c0), (p1, c1) = cost.items()
             b = (c0 - c1) / (1 / p0 - 1 / p1)
             a = c0 - b / p0
             core_s = sum(3 * (5000 * p / step_s) * (a + b / p) for p in periods)
+            unit = statistics.mean(bare)
             total += core_s
+            total_bare += core_s / unit
             print(
                 f"  {arena:5s} {n:2d} robots: {c0 * 1e6:6.1f} us/step at P = {p0:.0f}, "
-                f"{c1 * 1e6:6.1f} at P = {p1:.0f} -> {core_s:7.0f} core-s for 45 runs"
+                f"{c1 * 1e6:6.1f} at P = {p1:.0f} ({c0 / unit:5.1f} and {c1 / unit:5.1f} bare "
+                f"simpy events) -> {core_s:6.0f} core-s for 45 runs"
             )
     print(
-        f"  total {total:.0f} core-s = {total / 60:.1f} min on 1 core, "
-        f"{total / 120:.1f} min on 2 cores (perfect split of 270 independent runs)"
+        f"  total {total:.0f} core-s = {total / 60:.1f} min on 1 core, {total / 120:.1f} min on"
+        f" 2 cores (270 independent runs split evenly); = {total_bare / 1e6:.0f}e6 bare simpy"
+        " events, i.e. at 1 us per bare simpy event"
+        f" {total_bare * 1e-6 / 120:.1f} min on 2 cores"
     )
 
 

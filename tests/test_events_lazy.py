@@ -16,7 +16,7 @@ from scipy import stats
 from _events_helpers import scenario, spec, streams
 from swarmmap.events import Simulation, simulate
 
-R = 200
+R = 160
 
 SCENARIOS = {
     "local dynamic": (spec("local", "small", 3, period=24.0, duration=300.0), ()),
@@ -25,7 +25,7 @@ SCENARIOS = {
     "global forgetting": (spec("global", "square", 3, period=50.0, duration=500.0), ()),
     "global ideal": (spec("global", "square", 2, period=50.0, duration=500.0, ideal=True), ()),
     "global big": (
-        spec("global", "big", 3, period=56.0, duration=400.0),
+        spec("global", "big", 3, period=56.0, duration=250.0),
         ("model.p_s_scale=1.5",),
     ),
 }

@@ -270,12 +270,26 @@ def test_local_one_broadcaster_is_heard_within_range():
 
 
 def test_resolve_local_listener_in_range_of_one_of_two():
-    # draws: broadcaster 0 -> robots 1, 2, 3; broadcaster 1 -> robots 0, 2, 3
-    draws = iter([0.9, 0.1, 0.1, 0.9, 0.9, 0.1])  # p_c = 0.5: 0 reaches 2, 3; 1 reaches 3
-    rec = resolve_local([0, 1], 4, lambda: next(draws), 0.5)
+    # gaps over the other robots in order: broadcaster 0 -> (1, 2, 3), reaches 2 and 3
+    # (gaps 2, 1, then 5 past the end); broadcaster 1 -> (0, 2, 3), reaches 3 (gap 3, then 5)
+    gaps = iter([2, 1, 5, 3, 5])
+    rec = resolve_local([0, 1], 4, lambda: next(gaps))
     assert rec.heard == [(2, 0)]
     assert rec.jammed == [(3, 0), (3, 1)]
     assert rec.in_range == 3
+
+
+def test_resolve_local_range_is_bernoulli_p_c_per_robot():
+    from swarmmap.events.draws import Geometric
+
+    gap = Geometric(np.random.default_rng(5), 0.3)
+    counts = np.zeros(6)
+    for _ in range(4000):
+        for r, _b in resolve_local([2], 6, gap).heard:
+            counts[r] += 1
+    assert counts[2] == 0
+    others = counts[[0, 1, 3, 4, 5]] / 4000
+    assert np.all(np.abs(others - 0.3) < 4 * np.sqrt(0.3 * 0.7 / 4000))
 
 
 def test_global_two_broadcasting_robots_lose_everything():

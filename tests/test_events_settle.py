@@ -88,3 +88,28 @@ def test_vectorised_settle_draws_the_last_crossing(p):
         backs.append(ACC - mem.tau[zones][hit])
         ps.append(p_zone[hit])
     _check(np.concatenate(backs), np.concatenate(ps), crossed, np.tile(p_zone, n))
+
+
+@pytest.mark.parametrize("p", [None, 0.3])
+def test_zone_settle_draws_the_last_crossing(p):
+    """The column version, used when an object moves: every robot's entry of one zone."""
+    sim = simulation(n=8, seed=4)
+    _force_rate(sim, p)
+    z = free_zone(sim)
+    pz = sim._lazy_p[z]
+    backs, crossed, n = [], 0, 400
+    for _ in range(n):
+        for mem in sim.workers[:6]:  # robots 6 and 7 do not know the zone: no effect
+            mem.see(z, float(BASE))
+        sim._base[:, z] = BASE
+        sim.settle_zone(z, ACC)
+        w = sim._w[:, z]
+        assert np.all(w[6:] == 0.0)
+        hit = w[:6] == STALE
+        crossed += int(hit.sum())
+        backs.append(ACC - sim._tau[:6, z][hit])
+        assert np.all(sim._tau[:6, z][~hit] == BASE)
+        sim._w[:, z] = 0.0
+        sim._tau[:, z] = 0.0
+    _check(np.concatenate(backs), pz, crossed, np.full(6 * n, pz))
+    assert np.all(sim._base[:, z] == ACC)

@@ -39,28 +39,31 @@ class Reception:
     jammed: list[tuple[int, int]] = field(default_factory=list)
 
 
-def resolve_local(
-    broadcasters: Sequence[int], n_robots: int, uniform: Callable[[], float], p_c: float
-) -> Reception:
-    """Local radio (module docstring); ``uniform`` draws the range of each pair in order.
+def resolve_local(broadcasters: Sequence[int], n_robots: int, gap: Callable[[], int]) -> Reception:
+    """Local radio (module docstring).
 
-    Draw order: broadcasters in the given order, then robots 0..n-1 (skipping the broadcaster).
+    ``gap`` draws Geometric(P_c) variates: the robots within range of a broadcaster, each
+    independently with probability P_c, are found by skipping from one to the next (the gaps
+    of a Bernoulli sequence are geometric), over the other robots in order 0..n-1; a few draws
+    per broadcast instead of one per robot. Broadcasters are taken in the given order.
     """
     out = Reception()
     if len(broadcasters) == 1:
         b = broadcasters[0]
-        for r in range(n_robots):
-            if r != b and uniform() < p_c:
-                out.heard.append((r, b))
+        k = gap() - 1
+        while k < n_robots - 1:
+            out.heard.append((k + (k >= b), b))
+            k += gap()
         out.in_range = len(out.heard)
         return out
     sending = set(broadcasters)
     reach: dict[int, list[int]] = {}
     for b in broadcasters:
-        for r in range(n_robots):
-            if r != b and uniform() < p_c:
-                reach.setdefault(r, []).append(b)
-                out.in_range += 1
+        k = gap() - 1
+        while k < n_robots - 1:
+            reach.setdefault(k + (k >= b), []).append(b)
+            out.in_range += 1
+            k += gap()
     for r in sorted(reach):
         heard_from = reach[r]
         if len(heard_from) == 1 and r not in sending:

@@ -125,6 +125,12 @@ class Simulation:
         memory = PerfectMemory if self.ideal else ArrayMemory
         self.database = memory(nz)
         self.workers = [memory(nz) for _ in range(n)]
+        # The workers' matrices are rows of one array each, so that a zone's column (every
+        # robot's entry) can be settled at once when an object moves in or out of it.
+        self._w = np.zeros((n, nz))
+        self._tau = np.zeros((n, nz))
+        for r, mem in enumerate(self.workers):
+            mem.w, mem.tau = self._w[r], self._tau[r]
         # Zones with w > 0 of each worker and of the database, for the meetings' random entry.
         self.known: list[list[int]] = [[] for _ in range(n)]
         self.db_known: list[int] = []
@@ -140,6 +146,7 @@ class Simulation:
         self._u_sense = Uniform(streams.sensing)
         self._exp = Exponential(streams.motion)
         self._exp_rows = ExponentialRows(streams.motion, nz)
+        self._exp_cols = ExponentialRows(streams.motion, n)
         self._ring = rates.ring.tolist()
         self._see = rates.see.tolist()
         self._sight_p = rates.sight.tolist()
@@ -230,7 +237,7 @@ class Simulation:
         trial, counted binomially at the end.
         """
         row = self._base_rows[r]
-        span = acc - int(row[z])
+        span = acc - row[z]
         if span <= 0:
             return
         row[z] = acc
@@ -264,6 +271,30 @@ class Simulation:
             hit = np.logical_and(crossed, self._free) if self.ideal else crossed
             self.n_forgetting += self.workers[r].forget_where(hit, x)
         np.maximum(base, acc, out=base)  # (a scheduled zone keeps NEVER)
+
+    def settle_zone(self, z: int, acc: int) -> None:
+        """:meth:`settle` for every robot's entry of zone z at once (vectorised, same law)."""
+        base = self._base[:, z]
+        span = acc - base
+        open_ = span > 0
+        if not np.count_nonzero(open_):
+            return
+        w = self._w[:, z]
+        no_effect = self.ideal and self.obj_at[z] >= 0  # never forgets an occupied zone
+        effect = np.zeros_like(open_) if no_effect else open_ & (w > 0.0)
+        self._trials_l[z] += int(span[open_ & ~effect].sum())
+        if np.count_nonzero(effect):
+            x = self._exp_cols() * self._inv_list[z]
+            crossed = effect & (x < span)
+            n_crossed = int(np.count_nonzero(crossed))
+            if n_crossed:
+                back = np.floor(x[crossed])
+                self.n_forgetting += int(np.count_nonzero(w[crossed] != STALE))
+                self._w[crossed, z] = STALE
+                self._tau[crossed, z] = acc - back
+                self._ones_l[z] += n_crossed
+                self._trials_l[z] += int((span[crossed] - 1 - back).sum())
+        np.maximum(base, acc, out=base)  # (a scheduled entry keeps NEVER)
 
     def _update_active(self, r: int, z: int, step: int, phase: float) -> None:
         """Global communication with broadcast forgetting: schedule the crossings of a zone
@@ -325,7 +356,7 @@ class Simulation:
         senders = list(pending)
         n = self.n_robots
         if self.local:
-            rec = resolve_local(senders, n, self._u_radio, self.p_c)
+            rec = resolve_local(senders, n, self._geo("radio", self.p_c))
             self.n_sending += len(senders)
             self.n_in_range += rec.in_range
             for r, b in rec.heard:
@@ -360,18 +391,28 @@ class Simulation:
         """Robots i and j meet: each tells the other one entry chosen among its w > 0 ones
         (point to point, never lost); both are chosen before either is heard."""
         self.n_meeting += 1
-        known, workers, settle = self.known, self.workers, self.settle
-        told = []
-        for a, b in ((i, j), (j, i)):
-            entries = known[a]
-            if entries:
-                z = entries[int(self._u_radio() * len(entries))]
-                settle(a, z, step)
-                mem = workers[a]
-                told.append((b, z, mem.w[z], mem.tau[z]))
-        for b, z, w, tau in told:
-            settle(b, z, step)
-            self.hear(b, z, w, tau, step, MEETING)
+        known_i, known_j = self.known[i], self.known[j]
+        settle, u = self.settle, self._u_radio
+        # (Both entries are chosen before either is heard: hearing may grow these lists.)
+        tell_i, tell_j = bool(known_i), bool(known_j)
+        if tell_i:
+            zi = known_i[int(u() * len(known_i))]
+            settle(i, zi, step)
+            mem = self.workers[i]
+            wi, ti = mem.w[zi], mem.tau[zi]
+        if tell_j:
+            zj = known_j[int(u() * len(known_j))]
+            settle(j, zj, step)
+            mem = self.workers[j]
+            wj, tj = mem.w[zj], mem.tau[zj]
+        # A hearer's lazy crossings only raise its tau: if the told tau is not above the stored
+        # one, the news is old whatever they were, and the entry need not be settled yet.
+        if tell_i and ti > self.workers[j].tau[zi]:
+            settle(j, zi, step)
+            self.hear(j, zi, wi, ti, step, MEETING)
+        if tell_j and tj > self.workers[i].tau[zj]:
+            settle(i, zj, step)
+            self.hear(i, zj, wj, tj, step, MEETING)
 
     def miss(self, r: int, z: int, step: int) -> bool:
         """A scheduled crossing without detection of a zone with w > 1 (global communication,
@@ -433,9 +474,8 @@ class Simulation:
         acc = step - 1
         lazy = not self.plain
         if lazy:
-            for r in range(self.n_robots):
-                self.settle(r, old, acc)
-                self.settle(r, new, acc)
+            self.settle_zone(old, acc)
+            self.settle_zone(new, acc)
         self._flush_zone(old)
         self._flush_zone(new)
         self.obj_at[old], self.obj_at[new] = -1, i
