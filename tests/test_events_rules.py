@@ -338,3 +338,23 @@ def test_global_forgetting_broadcast_switch():
             sim.settle(0, free, 3)
             assert sim._pending == {}
         assert sim.workers[0].w[free] == STALE
+
+
+@pytest.mark.parametrize(
+    "overrides",
+    [(), ("event.crossings_per_step=0.6",), ("event.ring_weights.small=[1, 1, 2, 3, 5]",)],
+)
+def test_measured_crossing_rates_follow_the_configured_ones(overrides):
+    """Crossings per ring per robot-step: the configured shares and total, whatever is lazy."""
+    s = spec(n=3, period=24.0, duration=3000.0, seed=8)
+    sc = scenario(s, overrides)
+    out = simulate(sc, streams(s))
+    from swarmmap.events.zones import zone_rates
+
+    rates = zone_rates(sc, dict(sc.options)["ring_weights"]["small"])
+    expected = np.bincount(rates.ring, weights=rates.cross) / rates.zones_per_ring
+    measured = np.array(out.extra["crossing_rate_per_ring"])
+    trials = out.extra["steps"] * 3 * rates.zones_per_ring
+    se = np.sqrt(expected * (1 - expected) / trials)
+    assert np.all(np.abs(measured - expected) < 4 * se)
+    assert out.rates["p_s"] == pytest.approx(sc.primitives.p_s, rel=0.25)

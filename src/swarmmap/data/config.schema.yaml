@@ -175,6 +175,16 @@ properties:
           small: {type: ["array", "null"], items: {type: number, exclusiveMinimum: 0}, default: null, description: "5 ring weights of the small arena (ring 0 at the centre), or null."}
           big: {type: ["array", "null"], items: {type: number, exclusiveMinimum: 0}, default: null, description: "10 ring weights of the big arena (ring 0 at the centre), or null."}
           square: {type: ["array", "null"], items: {type: number, exclusiveMinimum: 0}, default: null, description: "ceil(grid/2) weights of the square arena's shells (0 at the centre), or null."}
+      crossings_per_step:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 10
+        default: 1.0
+        description: >
+          Zone crossings per robot and step, summed over the zones (the model's rate is each
+          zone's area over A, which sums to 1); e.g. measured by the sensor backend. The chance
+          of seeing a crossed zone's object, P_s * A / (crossings_per_step * S_zone), keeps
+          the sighting rate at P_s.
       plain:
         type: boolean
         default: false

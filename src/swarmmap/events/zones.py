@@ -2,11 +2,12 @@
 
 A robot crosses zone z in a step with probability ``cross[z]``: the zone's share of the arena,
 S_zone / A (DESIGN.md, the event backend), unless ``event.ring_weights`` gives each ring its own
-share of the crossings (a calibration from the sensor backend). Over a zone holding an object
-the robot passes over the patch, and sees it (rule 1), with probability ``see[z]`` =
-P_s * A / S_zone (S_s / S_zone for the geometric P_s), so that an object is seen at rate
-cross * see = P_s per step under uniform coverage whatever its zone; otherwise the crossing is
-one without detection (rule 2). In the ideal mode sightings do not come from crossings: each
+share of the crossings and ``event.crossings_per_step`` their total (calibrations from the
+sensor backend). Over a zone holding an object the robot passes over the patch, and sees it
+(rule 1), with probability ``see[z]`` = P_s * A / (crossings_per_step * S_zone) (S_s / S_zone
+for the geometric P_s and rate), so that an object is seen at rate cross * see = P_s per step
+under uniform coverage whatever its zone; otherwise the crossing is one without detection
+(rule 2). In the ideal mode sightings do not come from crossings: each
 object is seen at rate P_s per step (section 3) and a crossing never forgets an occupied zone.
 """
 
@@ -122,13 +123,22 @@ def zone_rates(scenario: Scenario, ring_weights: Sequence[float] | None = None) 
     zones = arena.zones
     field = f"event.ring_weights.{arena.name}"
     ring, n_rings, cross, density = _crossing(zones, arena.area_m2, ring_weights, field)
+    rate = float(event_options(scenario.options)["crossings_per_step"])
+    cross = cross * rate
+    if np.any(cross > 1.0):
+        raise ConfigError(
+            "event.crossings_per_step",
+            rate,
+            f"a rate giving every zone a crossing probability <= 1 (<= {rate / cross.max():.3g})",
+        )
     p_s = scenario.primitives.p_s
-    see = np.minimum(1.0, p_s * arena.area_m2 / np.asarray(zones.areas_m2))
+    see_raw = p_s * arena.area_m2 / (rate * np.asarray(zones.areas_m2))
+    see = np.minimum(1.0, see_raw)
     if scenario.ideal:
         sight = np.full(zones.n_zones, p_s)
         miss = cross.copy()
     else:
-        worst = float(np.max((p_s * arena.area_m2 / zones.areas_m2)[zones.usable], initial=0))
+        worst = float(np.max(see_raw[zones.usable], initial=0))
         if scenario.n_objects and worst > 1.0:
             rates_p_s = scenario.constants.rates.p_s
             key = "model.p_s_scale" if rates_p_s is None else "model.rates.p_s"
@@ -138,7 +148,7 @@ def zone_rates(scenario: Scenario, ring_weights: Sequence[float] | None = None) 
                 rates_p_s if rates_p_s is not None else scenario.constants.p_s_scale,
                 f"a value giving P_s <= {limit:.4g} in the {arena.name} arena (P_s = {p_s:.4g}"
                 " now): a robot crossing a zone sees its object with probability"
-                " P_s * A / S_zone <= 1; or use --ideal",
+                " P_s * A / (event.crossings_per_step * S_zone) <= 1; or use --ideal",
             )
         # cross * see, written P_s * density so that every zone of a uniformly covered arena
         # has the same sighting rate, P_s, to the last bit (a relocated object's sighting
