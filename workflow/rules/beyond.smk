@@ -1,74 +1,9 @@
 # Beyond the paper (issue 6, docs/beyond.md): the sensor backend's measured rates fed back to
 # the other backends (calibrated variant of figures 4 and 6), where learning succeeds, the best
 # team size under global communication, and the learning time's elasticities.
-from swarmmap import calibration as beyond_cal
-
-BEYOND_ROOT = LAYOUT.root
-CALIBRATE = "sensor" in BACKENDS and any(b in BACKENDS for b in ("analytic", "event"))
-if not CALIBRATE:
-    print(
-        "swarmmap: calibration skipped: it needs the sensor backend (pymunk installed, "
-        "'sensor' in backends) and the analytic or event backend",
-        file=sys.stderr,
-    )
-CAL_POINTS = (
-    {p.key: p for p in beyond_cal.measurement_points(config)} if CALIBRATE else {}
-)
-CAL_PLANS = (
-    {f: beyond_cal.calibrated_plan(PLANS[f]) for f in beyond_cal.CALIBRATED_FIGURES}
-    if CALIBRATE
-    else {}
-)
 
 
-def beyond_config(*parts):
-    """The config sections an analysis reads: the world, the runs, and its own beyond parts
-    (so that editing one part, or the figures, reruns nothing else)."""
-    keep = ("profile", "seed", "model", "arenas", "run", "event")
-    out = {k: config[k] for k in keep}
-    out["beyond"] = {p: config["beyond"][p] for p in parts}
-    return out
-
-
-def cal_path(*parts):
-    return "/".join([BEYOND_ROOT, "calibration", *parts])
-
-
-def get_calibration_runs(wildcards=None):
-    return [cal_path("runs", "sensor", f"{k}.json") for k in CAL_POINTS]
-
-
-def get_calibrated_event_runs(wildcards):
-    """The calibrated event results of a figure, in calibrated_plan order (in its folder)."""
-    folder = cal_path("runs", "event", wildcards.figure)
-    return [f"{folder}/{s.key}.json" for s in CAL_PLANS[wildcards.figure].sims]
-
-
-def get_beyond_table_inputs(figure):
-    """The calibrated rows a figure's table appends (figures 4 and 6), as table inputs."""
-    if figure not in CAL_PLANS:
-        return {}
-    return {
-        "extra_tables": [cal_path("tables", f"{figure}.csv")],
-        "extra_runs": [cal_path("tables", f"{figure}_runs.csv")],
-    }
-
-
-def get_beyond_outputs():
-    out = [
-        LAYOUT.figure(f, ext)
-        for f in ("boundaries", "optimal_team")
-        for ext in ("png", "pdf")
-    ]
-    out += [f"{BEYOND_ROOT}/tables/sensitivity.csv"]
-    if CALIBRATE:
-        out += [
-            cal_path("rates.yaml"),
-            cal_path("rates.csv"),
-            cal_path("summary.csv"),
-            cal_path("summary.html"),
-        ]
-    return out
+include: "beyond_common.smk"
 
 
 wildcard_constraints:

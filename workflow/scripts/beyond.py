@@ -1,6 +1,6 @@
 """Adapter for the rules of workflow/rules/beyond.smk: each calls one library function."""
 
-import contextlib
+from swarmmap.paths import job_log
 
 sm = snakemake  # noqa: F821 (injected by Snakemake's script directive)
 
@@ -57,5 +57,5 @@ def main(rule):
         raise ValueError(f"workflow/scripts/beyond.py: no task for rule {rule!r}")
 
 
-with open(sm.log[0], "w") as log, contextlib.redirect_stderr(log):
+with job_log(sm.log[0]):
     main(sm.rule)
