@@ -46,7 +46,7 @@ def _fake_sensor_run(rng, arena, comm, n, steps, true=TRUE, rings=5):
     counts = {
         k: [float(rng.binomial(int(e), true[k])), float(e)] for k, e in exposure.items() if e > 0
     }
-    cross = rng.multinomial(1000, np.full(rings, 1 / rings))
+    cross = rng.multinomial(int(0.7 * n * steps), np.full(rings, 1 / rings))  # 0.7 per step
     return {
         "spec": {"backend": "sensor", "arena": arena, "comm": comm, "n_robots": n},
         "n_objects": n_obj,
@@ -161,6 +161,20 @@ def test_ring_weights_keep_the_mean_sighting_rate(tmp_path):
     zr = zone_rates(sc, ev_cfg["event"]["ring_weights"]["small"])
     mean_sight = float(np.mean(zr.sight[sc.arena.zones.usable]))
     assert mean_sight == pytest.approx(e["rates"]["p_s"]["value"], rel=1e-9)
+    # the crossings per step reach the event backend too, inside their interval
+    per_step = e["crossings_per_step"]
+    assert ev_cfg["event"]["crossings_per_step"] == per_step["value"]
+    assert per_step["ci_low"] <= 0.7 <= per_step["ci_high"]
+
+
+def test_poisson_interval_of_the_crossings():
+    from swarmmap.calibration import _poisson_rate
+
+    r = _poisson_rate(10, 5.0, 0.95)
+    # Garwood's exact interval for 10 events: [4.795, 18.39]
+    assert r["ci_low"] == pytest.approx(4.795 / 5, abs=1e-3)
+    assert r["ci_high"] == pytest.approx(18.39 / 5, abs=1e-3)
+    assert r["value"] == 2.0
 
 
 def test_too_large_p_s_falls_back_to_the_ideal_mode(tmp_path):

@@ -19,14 +19,17 @@ rounded to steps. A step is not an independent trial (a robot near the database 
 so the between-run spread is reported too: the t interval of the per-run rates and the
 dispersion, the ratio of their variance to the binomial one (1 for independent steps).
 
-*Zone rings*: the share of zone crossings per ring (with Clopper-Pearson intervals from the
-counts), the share of time spent per ring (``ring_visit_frequency``) and each ring's share of
-the area, for the event backend's ``event.ring_weights``. With ring weights the event backend's
-sighting rate of an object in zone z is P_s times (crossing share / area share) of z's ring, so
-the event overlay divides P_s by the mean of that ratio over the zones objects may occupy: the
-mean sighting rate stays the measured one. When P_s A / S_zone > 1 in some usable zone the event
-backend cannot derive sightings from crossings; its calibrated runs then take ``--ideal``
-(sightings at rate P_s, no false forgetting) and rates.yaml says so.
+*Zone crossings*: the zone crossings per robot and step (exact Poisson interval), the share of
+crossings per ring (Clopper-Pearson intervals from the counts), the share of time spent per ring
+(``ring_visit_frequency``) and each ring's share of the area, for the event backend's
+``event.crossings_per_step`` and ``event.ring_weights``. With ring weights the event backend's
+sighting rate of an object in zone z is P_s times z's visit density (crossing share over area
+share), so the event overlay divides P_s by the mean density over the zones objects may occupy:
+the mean sighting rate stays the measured one. The event backend refuses rates with which a
+robot crossing a zone would see its object with probability above 1; the overlay then drops the
+ring weights, then the crossings, and as a last resort its calibrated runs take ``--ideal``
+(sightings at rate P_s, no false forgetting); rates.yaml says which (``event_mode``,
+``event_note``).
 
 ``rates.yaml`` (:func:`write_rates`) holds, per arena, the rates with their intervals, the
 paper's geometric rates and hand fits beside them, and the overrides in both forms: ``--set``
@@ -50,6 +53,7 @@ import yaml
 from scipy import stats
 
 from swarmmap import __version__
+from swarmmap.config import validate
 from swarmmap.errors import ConfigError
 from swarmmap.experiment import RunSpec, derive_seed, run_batch, scenario_for, summarise, write_json
 from swarmmap.geometry import arena_from_config, constants_from_config, primitives
@@ -298,6 +302,21 @@ def _estimate(name: str, per_run: Sequence[tuple[float, float]], confidence: flo
     )
 
 
+def _poisson_rate(count: float, exposure: float, confidence: float) -> dict[str, float]:
+    """A rate that may exceed 1 per step (zone crossings): count / exposure with the exact
+    (Garwood) Poisson interval."""
+    a = 1.0 - confidence
+    lo = 0.0 if count == 0 else float(stats.chi2.ppf(a / 2, 2 * count)) / 2
+    hi = float(stats.chi2.ppf(1 - a / 2, 2 * count + 2)) / 2
+    return {
+        "value": count / exposure,
+        "ci_low": lo / exposure,
+        "ci_high": hi / exposure,
+        "count": count,
+        "exposure_steps": exposure,
+    }
+
+
 def _runs_of(result: Mapping[str, Any]) -> list[Mapping[str, Any]]:
     return list(result.get("runs", [result]))
 
@@ -319,6 +338,12 @@ def _ring_shares(runs: Sequence[Mapping[str, Any]], confidence: float) -> dict[s
             weight += w
         area = list(e.get("ring_area_share", area))
     out: dict[str, Any] = {}
+    robot_steps = sum(
+        float((r.get("extra") or {}).get("model_steps_per_robot", 0.0)) * r["spec"]["n_robots"]
+        for r in runs
+    )
+    if cross.size and robot_steps > 0:
+        out["crossings_per_step"] = _poisson_rate(float(cross.sum()), robot_steps, confidence)
     if cross.size and cross.sum() > 0:
         total = float(cross.sum())
         out["ring_crossing_share"] = (cross / total).tolist()
@@ -416,72 +441,94 @@ def _geometric(config: Mapping[str, Any], arena: str) -> dict[str, float]:
     return {"p_s": pr.p_s, "p_r": pr.p_r, "p_db": pr.p_db, "p_c": pr.p_c, "step_s": pr.step_s}
 
 
+def _density(config: Mapping[str, Any], arena: str, shares: Sequence[float]) -> np.ndarray:
+    """Each zone's crossing share under ring weights over its share of the area (the event
+    backend's visit density, :mod:`swarmmap.events.zones`)."""
+    from swarmmap.events.zones import ring_index
+
+    zones = arena_from_config(arena, config).zones
+    ring, n_rings = ring_index(zones)
+    share = np.asarray(shares, dtype=float) / float(np.sum(shares))
+    per_ring = np.bincount(ring, minlength=n_rings)
+    area_share = np.asarray(zones.areas_m2) / float(np.sum(zones.areas_m2))
+    return np.asarray(share[ring] / per_ring[ring] / area_share)
+
+
 def _event_overlay(
     config: Mapping[str, Any],
     arena: str,
     rates: Mapping[str, float],
     shares: Sequence[float] | None,
+    crossings: float | None,
 ) -> tuple[dict[str, Any], str, str]:
     """The event backend's overlay, its mode (normal or ideal) and a note saying why.
 
-    Tried in turn: the rates and the ring weights (P_s rescaled, module docstring); the rates
-    alone; the ideal mode with the rates (unscaled: ideal sightings do not depend on the zone)
-    and the ring weights. The first the event backend accepts in its normal mode is taken.
+    Candidates, the first the event backend's normal mode accepts is taken: the rates with the
+    measured crossings per step and ring weights (P_s rescaled, module docstring); with the
+    crossings only; the rates alone. Failing all, the ideal mode with the rates (unscaled:
+    ideal sightings do not depend on the zone), the crossings and the ring weights.
     """
     from swarmmap.events.zones import zone_rates
 
     spec = RunSpec("event", FIGURE_COMM[arena], arena, 1, duration_s=1.0)
 
-    def overlay_of(p_rates: Mapping[str, float], weights: Sequence[float] | None):
+    def overlay_of(p_rates, weights, per_step):
         out: dict[str, Any] = {"model": {"rates": dict(p_rates)}}
+        ev: dict[str, Any] = {}
         if weights is not None:
-            out["event"] = {"ring_weights": {arena: [float(w) for w in weights]}}
+            ev["ring_weights"] = {arena: [float(w) for w in weights]}
+        if per_step is not None:
+            ev["crossings_per_step"] = float(per_step)
+        if ev:
+            out["event"] = ev
         return out
 
-    def refusal(overlay: Mapping[str, Any], weights: Sequence[float] | None) -> str | None:
+    def refusal(overlay: Mapping[str, Any], weights, ideal: bool = False) -> str | None:
         try:
-            zone_rates(scenario_for(spec, deep_merge(config, overlay)), weights)
+            sc = scenario_for(replace(spec, ideal=ideal), validate(deep_merge(config, overlay)))
+            zone_rates(sc, weights)
         except ConfigError as exc:
             return str(exc)
         return None
 
-    tried = []
+    candidates = []
     if shares is not None and "p_s" in rates:
-        # Crossing probabilities do not depend on P_s, and the ideal mode never refuses one.
-        sc = scenario_for(replace(spec, ideal=True), deep_merge(config, overlay_of(rates, shares)))
-        zones = sc.arena.zones
-        ratio = zone_rates(sc, shares).cross * sc.arena.area_m2 / np.asarray(zones.areas_m2)
-        mean_ratio = float(np.mean(ratio[zones.usable]))
-        scaled = {**rates, "p_s": min(1.0, rates["p_s"] / mean_ratio)}
-        overlay = overlay_of(scaled, shares)
-        why = refusal(overlay, shares)
-        if why is None:
-            return (
-                overlay,
-                "normal",
-                (
-                    "normal mode; ring weights from the measured crossing shares, P_s divided by "
-                    f"{mean_ratio:.4g} (mean crossing/area share ratio over the usable zones) so "
-                    "that the mean sighting rate is the measured one"
-                ),
+        mean_density = float(np.mean(_density(config, arena, shares)[_usable(config, arena)]))
+        scaled = {**rates, "p_s": min(1.0, rates["p_s"] / mean_density)}
+        candidates.append(
+            (
+                overlay_of(scaled, shares, crossings),
+                shares,
+                "the measured crossings per step and ring weights (crossing shares), P_s divided"
+                f" by {mean_density:.4g}, the mean visit density over the usable zones, so that"
+                " the mean sighting rate is the measured one",
             )
-        tried.append(f"with ring weights: {why}")
-    overlay = overlay_of(rates, None)
-    why = refusal(overlay, None)
-    if why is None:
-        note = "normal mode, the four rates"
-        if tried:
-            note += " without ring weights (" + "; ".join(tried) + ")"
-        return overlay, "normal", note
-    tried.append(why)
+        )
+    if crossings is not None:
+        candidates.append((overlay_of(rates, None, crossings), None, "the crossings per step"))
+    candidates.append((overlay_of(rates, None, None), None, "the rates alone"))
+    tried = []
+    for overlay, weights, what in candidates:
+        why = refusal(overlay, weights)
+        if why is None:
+            note = f"normal mode with {what}"
+            if tried:
+                note += " (refused: " + "; ".join(tried) + ")"
+            return overlay, "normal", note
+        tried.append(f"with {what}: {why}")
+    overlay = overlay_of(rates, shares, crossings)
+    if refusal(overlay, shares, ideal=True) is not None:
+        overlay = overlay_of(rates, None, None)
     return (
-        overlay_of(rates, shares),
+        overlay,
         "ideal",
-        (
-            "ideal mode (sightings at rate P_s, no false forgetting): the normal mode refuses the "
-            "measured rates (" + "; ".join(tried) + ")"
-        ),
+        "ideal mode (sightings at rate P_s, no false forgetting): the normal mode refuses the"
+        " measured rates (" + "; ".join(tried) + ")",
     )
+
+
+def _usable(config: Mapping[str, Any], arena: str) -> np.ndarray:
+    return np.asarray(arena_from_config(arena, config).zones.usable)
 
 
 def calibrated_config(
@@ -510,7 +557,9 @@ def write_rates(
         # A rate never seen (count 0) cannot be a probability > 0: it keeps its geometric value.
         rates = {k: est.value for k, est in m["rates"].items() if est.value > 0}
         shares = m.get("ring_crossing_share") if cal["ring_weights"] else None
-        ev_overlay, mode, note = _event_overlay(config, arena, rates, shares)
+        per_step = m.get("crossings_per_step")
+        crossings = per_step["value"] if (per_step and cal["crossings_per_step"]) else None
+        ev_overlay, mode, note = _event_overlay(config, arena, rates, shares, crossings)
         entry: dict[str, Any] = {
             "comm": m["comm"],
             "robots": m["robots"],
@@ -536,7 +585,12 @@ def write_rates(
             paper["database_radius_equivalent_m"] = r_eq
             paper["database_area_factor"] = rates["p_db"] / geo["p_db"]
         entry["paper"] = paper
-        for k in ("ring_crossing_share", "ring_crossing_share_ci", "crossings_per_ring"):
+        for k in (
+            "ring_crossing_share",
+            "ring_crossing_share_ci",
+            "crossings_per_ring",
+            "crossings_per_step",
+        ):
             if k in m:
                 entry[k] = m[k]
         for k in ("ring_visit_frequency", "ring_area_share"):
@@ -691,7 +745,7 @@ def run_calibrated(
     the calibrated and the as-printed runs are paired."""
     if isinstance(point, Mapping):
         point = SimPoint(**{**point, "overrides": tuple(point["overrides"])})
-    from swarmmap.config import apply_overrides, validate
+    from swarmmap.config import apply_overrides
 
     cfg = validate(
         apply_overrides(
@@ -743,7 +797,6 @@ def write_calibrated_tables(
     each with its arena's calibrated overlay.
     """
     from swarmmap.analytic import model_result
-    from swarmmap.config import validate
 
     calibration = read_rates(rates_path)
     plan = calibrated_plan(FigurePlan.from_dict(plan_dict))

@@ -495,6 +495,12 @@ properties:
               Also give the event backend the measured share of zone crossings per ring
               (event.ring_weights), with P_s rescaled so that the mean sighting rate over the
               zones objects occupy stays the measured one; false: the four rates only.
+          crossings_per_step:
+            type: boolean
+            default: true
+            description: >
+              Also give the event backend the measured zone crossings per robot and step
+              (event.crossings_per_step); false: its geometric one crossing per step.
           analytic_variants:
             type: array
             items: {type: string, enum: [as_printed, consistent]}
