@@ -27,12 +27,19 @@ lint: venv
 	$(BIN)/mypy
 	$(BIN)/snakefmt --check Snakefile workflow/rules
 
+# Snakemake 9 builds the HTML report with --report FILE (not a rule); swarmmap.paths knows where.
+SNAKEMAKE := $(BIN)/snakemake --workflow-profile workflow/profiles/default
+
 reproduce: venv
-	$(BIN)/snakemake --cores $(CORES) --configfile $(PROFILE_CONFIG)
-	$(BIN)/snakemake --cores 1 --configfile $(PROFILE_CONFIG) report
+	$(SNAKEMAKE) --cores $(CORES) --configfile $(PROFILE_CONFIG)
+	$(MAKE) --no-print-directory report
+
+report: venv
+	$(SNAKEMAKE) --configfile $(PROFILE_CONFIG) --report "$$($(BIN)/python -m swarmmap.paths report $(PROFILE_CONFIG))"
 
 smoke: venv
-	$(BIN)/snakemake --cores $(CORES) --configfile config/smoke.yaml
+	$(SNAKEMAKE) --cores $(CORES) --configfile config/smoke.yaml
+	$(SNAKEMAKE) --configfile config/smoke.yaml --report results/smoke/report.html
 
 clean:
 	rm -rf results/quick results/smoke results/paper

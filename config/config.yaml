@@ -25,3 +25,45 @@ arenas:
         object_area_m2: 0.0078, database_radius_m: 0.15}
   square: {side_m: 0.78, grid: 4, n_objects: 4, object_side_m: 0.175,
            object_area_m2: 0.030625, database_radius_m: 0.1}
+
+# ---- The pipeline's sweeps (issue 5): every figure, fewer points and runs than the paper ----
+# (the paper's protocol is config/paper.yaml; timings of both in docs/pipeline.md).
+pipeline:
+  split_replicas: []          # short runs: every replica of a point in one job
+
+figures:
+  sensor_duration_s: 2000     # every sensor-backend run stops here at the latest (captions say so)
+  fig4:
+    small_robots: [1, 2, 3, 4, 6, 8, 10]
+    big_robots: [1, 2, 4, 6, 8, 11, 15]
+    runs: 5
+    duration_s: null          # until learned, so that no mean is censored (the paper: 1000 s)
+  fig5:
+    small_robots: [1, 3, 5]
+    small_periods_s: [8, 24, 40, 64, 88, 120]
+    big_robots: [5, 10, 15]
+    big_periods_s: [28, 84, 140, 224, 308, 420]
+    runs: 2
+    duration_periods: 50      # the paper: 5000 P
+    series_duration_periods: 10
+  fig6:
+    robots: [1, 2, 3, 4]
+    runs: 5
+  fig7:
+    robots: [1, 2, 3, 4]
+    periods_s: [50, 100, 200]
+    changes: 10
+    runs: 5
+  fig8:                       # figure 7's runs at P = 100 s
+    robots: [1, 2, 3, 4]
+    period_s: 100
+    changes: 10
+    runs: 5
+
+# ---- Beyond the paper (issue 6, docs/beyond.md): calibration, boundaries, optimum, sensitivity
+beyond:
+  calibration: {small_robots: [1, 5], big_robots: [5, 10], square_robots: [1, 4], runs: 3,
+                duration_s: 600}
+  boundaries: {max_robots: 15, n_periods: 30, event_robots: [1, 5, 15], event_n_periods: 5,
+               event_runs: 2, event_changes: 6, burn_in_periods: 2}
+  optimum: {event_arenas: [square, small], event_runs: 200}

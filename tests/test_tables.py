@@ -99,7 +99,7 @@ def test_learning_time_statistics_match_the_runs(built, smoke):
     )
 
 
-def test_series_panels_hold_replica_zero_and_fluctuations(built):
+def test_series_panels_hold_replica_zero_and_fluctuations(built, smoke):
     _, tables = built
     rows = read_table(tables["fig8"][0])
     runs = read_table(tables["fig8"][1])
@@ -109,7 +109,8 @@ def test_series_panels_hold_replica_zero_and_fluctuations(built):
     assert times[0] == 0.0
     assert times[-1] == pytest.approx(200.0)
     flucts = [r for r in runs if r["metric"] == "fluctuation_correct" and r["backend"] == "event"]
-    assert len(flucts) == 3 * 2  # robots 1, 2, 4 x 2 runs
+    fig8 = smoke["figures"]["fig8"]
+    assert len(flucts) == len(fig8["robots"]) * fig8["runs"]
     assert all(r["value"] is not None and r["value"] >= 0 for r in flucts)
 
 

@@ -77,6 +77,10 @@ class Layout:
     def log(self, *parts: str) -> str:
         return f"{self.root}/logs/" + "/".join(parts) + ".log"
 
+    def benchmark(self, *parts: str) -> str:
+        """A job's measured wall and CPU time (Snakemake's ``benchmark:``; docs/pipeline.md)."""
+        return f"{self.root}/benchmarks/" + "/".join(parts) + ".tsv"
+
 
 def layout_for(config: Mapping[str, Any]) -> Layout:
     """The layout of a validated config's profile."""

@@ -309,7 +309,7 @@ class _Planner:
         duration: Any,
         runs: int,
         ideal: bool = False,
-        means_only: bool = False,
+        coarse_samples: bool = False,
     ) -> tuple[SimPoint, ...]:
         """Simulated points; ``duration`` maps a period (None: static) to seconds or None."""
         out = []
@@ -330,7 +330,7 @@ class _Planner:
                                 period,
                                 duration(period),
                                 runs,
-                                means_only,
+                                coarse_samples,
                             )
                         )
         return tuple(out)
@@ -345,17 +345,22 @@ class _Planner:
         period: float | None,
         duration: float | None,
         runs: int,
-        means_only: bool,
+        coarse_samples: bool,
     ) -> SimPoint:
         overrides: list[str] = []
+        cap = self.static_cap
         if backend == "sensor" and self.sensor_cap is not None:
             if duration is None:
                 if self.sensor_cap < self.static_cap:
-                    overrides.append(f"run.static_cap_s={_num(self.sensor_cap)}")
+                    cap = self.sensor_cap
+                    overrides.append(f"run.static_cap_s={_num(cap)}")
             else:
                 duration = min(duration, self.sensor_cap)
-        if means_only and duration is not None and duration / self.max_samples > self.sample_dt:
-            overrides.append(f"run.sample_dt_s={_num(duration / self.max_samples)}")
+        # A run that only enters a mean or a learning time (both exact whatever the sampling)
+        # keeps at most max_samples regular samples; a static run's length is its cap at most.
+        longest = duration if duration is not None else cap
+        if coarse_samples and longest / self.max_samples > self.sample_dt:
+            overrides.append(f"run.sample_dt_s={_num(longest / self.max_samples)}")
         return SimPoint(
             backend=backend,
             variant=variant,
@@ -383,7 +388,9 @@ class _Planner:
         """Analytic points; ``duration`` maps a period to the run's length [s] (or None)."""
         if "analytic" not in self.enabled(fig):
             return ()
-        variants = [(v, v, ()) for v in fig["analytic_variants"]]
+        variants: list[tuple[str, str, tuple[str, ...]]] = [
+            (v, v, ()) for v in fig["analytic_variants"]
+        ]
         if fit is not None:
             variants.append(
                 (f"as_printed_ps{_num(fit)}", "as_printed", (f"model.p_s_scale={fit}",))
@@ -434,6 +441,7 @@ class _Planner:
                         lambda p: f["duration_s"],
                         f["runs"],
                         ideal=f["ideal"],
+                        coarse_samples=True,
                     ),
                     self.analytic(f, "local", arena, robots, [None]),
                 )
@@ -459,7 +467,7 @@ class _Planner:
                         periods,
                         lambda p: f["duration_periods"] * p,
                         f["runs"],
-                        means_only=True,
+                        coarse_samples=True,
                     ),
                     self.analytic(
                         f, "local", arena, robots, periods, lambda p: f["duration_periods"] * p
@@ -497,6 +505,7 @@ class _Planner:
                 lambda p: f["duration_s"],
                 f["runs"],
                 ideal=f["ideal"],
+                coarse_samples=True,
             ),
             self.analytic(f, "global", "square", f["robots"], [None], fit=f["p_s_fit"]),
         )
@@ -517,7 +526,7 @@ class _Planner:
                 f["periods_s"],
                 lambda p: f["changes"] * p,
                 f["runs"],
-                means_only=True,
+                coarse_samples=True,
             ),
             self.analytic(
                 f, "global", "square", f["robots"], f["periods_s"], lambda p: f["changes"] * p

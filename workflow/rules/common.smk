@@ -53,6 +53,8 @@ def get_table_inputs(wildcards):
     inputs = {"runs": get_run_files(wildcards.figure)}
     if PLANS[wildcards.figure].analytic:
         inputs["analytic"] = LAYOUT.analytic(wildcards.figure)
+    # the calibrated rows of figures 4 and 6 (workflow/rules/beyond.smk)
+    inputs.update(get_beyond_table_inputs(wildcards.figure))
     return inputs
 
 

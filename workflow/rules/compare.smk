@@ -21,6 +21,8 @@ rule compare:
         md=LAYOUT.comparison_md(),
     log:
         LAYOUT.log("compare"),
+    benchmark:
+        LAYOUT.benchmark("compare")
     conda:
         "../envs/swarmmap.yaml"
     params:

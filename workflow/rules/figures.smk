@@ -9,6 +9,8 @@ rule table:
         runs=LAYOUT.runs_table("{figure}"),
     log:
         LAYOUT.log("tables", "{figure}"),
+    benchmark:
+        LAYOUT.benchmark("tables", "{figure}")
     conda:
         "../envs/swarmmap.yaml"
     params:
@@ -32,6 +34,8 @@ rule fig4:
         pdf=LAYOUT.figure("fig4", "pdf"),
     log:
         LAYOUT.log("figures", "fig4"),
+    benchmark:
+        LAYOUT.benchmark("figures", "fig4")
     conda:
         "../envs/swarmmap.yaml"
     params:
@@ -53,6 +57,8 @@ rule fig5:
         pdf=LAYOUT.figure("fig5", "pdf"),
     log:
         LAYOUT.log("figures", "fig5"),
+    benchmark:
+        LAYOUT.benchmark("figures", "fig5")
     conda:
         "../envs/swarmmap.yaml"
     params:
@@ -74,6 +80,8 @@ rule fig6:
         pdf=LAYOUT.figure("fig6", "pdf"),
     log:
         LAYOUT.log("figures", "fig6"),
+    benchmark:
+        LAYOUT.benchmark("figures", "fig6")
     conda:
         "../envs/swarmmap.yaml"
     params:
@@ -95,6 +103,8 @@ rule fig7:
         pdf=LAYOUT.figure("fig7", "pdf"),
     log:
         LAYOUT.log("figures", "fig7"),
+    benchmark:
+        LAYOUT.benchmark("figures", "fig7")
     conda:
         "../envs/swarmmap.yaml"
     params:
@@ -116,6 +126,8 @@ rule fig8:
         pdf=LAYOUT.figure("fig8", "pdf"),
     log:
         LAYOUT.log("figures", "fig8"),
+    benchmark:
+        LAYOUT.benchmark("figures", "fig8")
     conda:
         "../envs/swarmmap.yaml"
     params:

@@ -19,4 +19,5 @@ rule report:
         LAYOUT.resolved_config(),
         get_figure_outputs(),
         get_compare_outputs(),
+        get_beyond_outputs(),
     localrule: True

@@ -20,6 +20,8 @@ rule simulate_event:
         LAYOUT.run("event", "{key}"),
     log:
         LAYOUT.log("runs", "event", "{key}"),
+    benchmark:
+        LAYOUT.benchmark("runs", "event", "{key}")
     conda:
         "../envs/swarmmap.yaml"
     params:
@@ -35,6 +37,8 @@ rule simulate_sensor:
         LAYOUT.run("sensor", "{key}"),
     log:
         LAYOUT.log("runs", "sensor", "{key}"),
+    benchmark:
+        LAYOUT.benchmark("runs", "sensor", "{key}")
     conda:
         "../envs/swarmmap.yaml"
     params:
@@ -50,6 +54,8 @@ rule analytic:
         LAYOUT.analytic("{figure}"),
     log:
         LAYOUT.log("analytic", "{figure}"),
+    benchmark:
+        LAYOUT.benchmark("analytic", "{figure}")
     conda:
         "../envs/swarmmap.yaml"
     params:

@@ -23,6 +23,7 @@ __all__ = ["FIGURES", "fig4", "fig5", "fig6", "fig7", "fig8"]
 
 Row = Mapping[str, Any]
 UPDATE_RATE_DIVISOR = 5.0  # figure 5's x-axis is the "update rate" P/5 (caption of figure 5)
+LOG_SPAN = 30.0  # learning-time axes turn logarithmic when the means span more than this factor
 
 
 def _select(rows: Iterable[Row], **where: Any) -> list[Row]:
@@ -91,7 +92,11 @@ def _learning_time(ax: Axes, rows: Sequence[Row]) -> None:
         _points(ax, rs, lambda r: r["n_robots"], key, offsets.get(key, 0.0), label=_label(key))
     ax.set_xlabel("number of robots $N_r$")
     ax.set_ylabel("mean learning time $T$ [s]")
-    ax.set_ylim(bottom=0)
+    means = [r["mean"] for rs in series.values() for r in rs if r["mean"] and r["mean"] > 0]
+    if means and max(means) > LOG_SPAN * min(means):
+        ax.set_yscale("log")  # backends orders of magnitude apart: linear would hide all but one
+    else:
+        ax.set_ylim(bottom=0)
     _integer_ticks(ax, [r["n_robots"] for r in rows])
 
 
@@ -218,7 +223,8 @@ def fig4(rows: Sequence[Row]) -> Figure:
 
 def fig5(rows: Sequence[Row]) -> Figure:
     """Figure 5: top, mean correct / incorrect over a run vs the update rate P/5 (period P [s]
-    on the top axis), per N_r; bottom, the database's known locations along one run."""
+    on the top axis), per N_r; bottom, the database's correctly known locations along one run
+    (the table keeps the incorrect ones too)."""
     style.apply()
     fig, axes = plt.subplots(3, 2, figsize=(7.0, 8.0), layout="constrained")
     markers = _robot_markers(r for r in rows if r["panel"].startswith("top-"))
@@ -246,14 +252,10 @@ def fig5(rows: Sequence[Row]) -> Figure:
             ax.set_title(f"({tag}) {_ARENA_TITLES[arena]}: {what}", pad=18)
         bottom = _select(rows, panel=f"bottom-{arena}")
         ax = axes[2][col]
-        _along_run(ax, bottom, ("correct", "incorrect"))
+        _along_run(ax, bottom, ("correct",))
         ax.set_ylabel("known locations")
         ax.set_title(_point_title(bottom, f"({'ef'[col]})", arena))
-    line_keys = [
-        ("correct (solid)", Line2D([], [], color="0.2", linestyle="-")),
-        ("incorrect (dashed)", Line2D([], [], color="0.2", linestyle="--")),
-    ]
-    _series_legend(fig, axes.flat, _robot_handles(markers) + line_keys)
+    _series_legend(fig, axes.flat, _robot_handles(markers))
     return fig
 
 

@@ -85,6 +85,12 @@ _STYLES: Mapping[tuple[str, str], SeriesStyle] = {
         "event, model's assumptions (--ideal)", "#56B4E9", "s", ":", False, 4
     ),
     ("event", "calibrated"): SeriesStyle("event, calibrated rates", "#009E73", "o", "-.", True, 5),
+    ("analytic", "calibrated"): SeriesStyle(
+        "analytic, as printed, calibrated rates", "#005C40", "D", "-", False, 2
+    ),
+    ("analytic", "consistent_calibrated"): SeriesStyle(
+        "analytic, consistent, calibrated rates", "#005C40", "d", "--", False, 2
+    ),
     ("sensor", "default"): SeriesStyle("sensor", "#D55E00", "^", "-", True, 6),
 }
 
@@ -109,4 +115,4 @@ def series_order(keys: Any) -> list[tuple[str, str]]:
 
 def apply() -> None:
     """Set the house rcParams (call before creating a figure)."""
-    plt.rcParams.update(RC)
+    plt.rcParams.update(RC)  # type: ignore[arg-type]
