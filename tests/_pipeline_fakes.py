@@ -68,8 +68,8 @@ def fake_model(point: sweeps.AnalyticPoint, n_objects: int) -> dict:
         frac = min(1.0, point.period_s / 100.0)
         out["mean_correct"] = n_objects * (0.5 + 0.4 * frac)
         out["mean_incorrect"] = n_objects * 0.5 * (1 - frac)
-    if point.series_duration_s is not None:
-        t = np.arange(0.0, point.series_duration_s + 1e-9, 1.0)
+    if point.series:
+        t = np.arange(0.0, point.duration_s + 1e-9, 1.0)
         c = n_objects * (1 - np.exp(-t / (50.0 / n))) * (0.9 + 0.1 * np.cos(t / 7))
         out["series"] = {
             "time_s": t.tolist(),
