@@ -145,3 +145,27 @@ def test_single_object_cdf_is_the_first_moment():
     lt = learning_time(pr, "local", 4, 1, "consistent")
     n = min(500, lt.horizon)
     np.testing.assert_allclose(f1[:n], lt.p_success[:n], rtol=1e-9, atol=1e-12)
+
+
+@pytest.mark.parametrize(("n_robots", "n_objects"), [(1, 3), (3, 4), (6, 12)])
+@pytest.mark.parametrize("same_step", [True, False])
+def test_joint_chain_equals_the_moments(n_robots, n_objects, same_step):
+    """The (A, K) chain (positive terms, for many objects) against the binomial expansion."""
+    pr = toy()
+    h = consistent.hearing_probability(pr.p_s, pr.p_c, n_robots, n_objects)
+    g = consistent.delivery_moments(600, pr.p_s, pr.p_db, h, n_robots, n_objects, same_step)
+    via_moments = consistent.survival_from_moments(g, n_objects)
+    joint = consistent.joint_survival(600, pr.p_s, pr.p_db, h, n_robots, n_objects, same_step)
+    np.testing.assert_allclose(joint, via_moments, rtol=1e-9, atol=1e-13)
+
+
+def test_many_objects_match_a_monte_carlo():
+    """N_s = 30 > MOMENTS_UP_TO (the alternating sum would lose ~8 digits): the model against
+    2000 simulated runs (seed 5), mean within 3 standard errors."""
+    assert consistent.MOMENTS_UP_TO < 30
+    pr = toy(p_s=0.05, p_db=0.08, p_c=0.3)
+    lt = learning_time(pr, "local", 3, 30, "consistent")
+    times = mc_local(pr.p_s, pr.p_r, pr.p_db, pr.p_c, 3, 30, 2000, np.random.default_rng(5))
+    se = times.std(ddof=1) / math.sqrt(times.size)
+    assert abs(times.mean() - lt.mean_steps) < 3 * se
+    assert np.all(np.diff(lt.p_success) >= 0)

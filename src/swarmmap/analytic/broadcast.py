@@ -24,7 +24,7 @@ import math
 import numpy as np
 from numpy.typing import NDArray
 from scipy.signal import lfilter
-from scipy.special import comb
+from scipy.stats import binom
 
 __all__ = [
     "broadcast_success",
@@ -71,7 +71,7 @@ def chain_rates(p_s: float, n_robots: int, n_objects: int) -> FloatArray:
     out = np.zeros((n_objects + 1, n_objects + 1))
     for k in range(n_objects + 1):
         r = np.arange(1, k + 1)
-        out[k, 1 : k + 1] = lone * comb(k, r) * p_s**r * (1.0 - p_s) ** (k - r)
+        out[k, 1 : k + 1] = lone * binom.pmf(r, k, p_s)
         out[k, 0] = 1.0 - out[k, 1 : k + 1].sum()
     return out
 

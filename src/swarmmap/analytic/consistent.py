@@ -43,15 +43,22 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy.signal import lfilter
 from scipy.special import comb
+from scipy.stats import binom
 
 __all__ = [
+    "MOMENTS_UP_TO",
     "birth_matrix",
     "delivery_moments",
     "delivery_rates",
     "hearing_probability",
+    "joint_survival",
     "step_factor",
     "survival_from_moments",
 ]
+
+MOMENTS_UP_TO = 16
+"""Largest N_s evaluated by the binomial expansion in the moments E[G^m]; its alternating sum
+loses about log10 C(N_s, N_s/2) digits (5 at 16), so larger N_s use :func:`joint_survival`."""
 
 FloatArray = NDArray[np.float64]
 
@@ -84,11 +91,10 @@ def step_factor(p_s: float, h: float, n_robots: int) -> FloatArray:
 def birth_matrix(n_robots: int, p_db: float) -> FloatArray:
     """B[a, a'] = C(N_r - a, a' - a) P_db^(a'-a) (1-P_db)^(N_r-a'): the backward birth chain."""
     n = n_robots
-    a = np.arange(n + 1)
     out = np.zeros((n + 1, n + 1))
-    for i in a:
+    for i in range(n + 1):
         j = np.arange(i, n + 1)
-        out[i, i:] = comb(n - i, j - i) * p_db ** (j - i) * (1.0 - p_db) ** (n - j)
+        out[i, i:] = binom.pmf(j - i, n - i, p_db)
     return out
 
 
@@ -143,3 +149,34 @@ def survival_from_moments(moments: FloatArray, n_objects: int) -> FloatArray:
     coef = comb(n_objects, m) * np.where(m % 2 == 1, 1.0, -1.0)
     s = coef @ moments[:n_objects]
     return np.clip(s, 0.0, 1.0)
+
+
+def joint_survival(
+    horizon: int,
+    p_s: float,
+    p_db: float,
+    h: float,
+    n_robots: int,
+    n_objects: int,
+    same_step: bool = True,
+) -> FloatArray:
+    """1 - P_success(T), T = 0..horizon-1, without the alternating sum: a chain on (A, K).
+
+    Given the path of A every missing object stays missing in a step with probability phi(A)
+    independently, so the count K of missing objects is thinned binomially. Every term is
+    positive; the cost is O(N_r N_s^2) per step, in a Python loop over the steps.
+    """
+    n, k = n_robots, n_objects
+    phi = step_factor(p_s, h, n)
+    bm_t = birth_matrix(n, p_db).T
+    ks = np.arange(k + 1)
+    thin = binom.pmf(ks[None, None, :], ks[None, :, None], phi[:, None, None])  # [A, K, K']
+    x = np.zeros((n + 1, k + 1))
+    x[0, k] = 1.0
+    out = np.ones(horizon)
+    start = 1 if same_step else 2
+    for t in range(start, horizon):
+        y = bm_t @ x
+        x = np.einsum("ak,akl->al", y, thin)
+        out[t] = x[:, 1:].sum()
+    return out

@@ -127,6 +127,9 @@ def _consistent_local(pr: Primitives, n_robots: int, n_objects: int) -> Learning
     rho = float(max(consistent.delivery_rates(pr.p_s, pr.p_db, h, n_robots)))
 
     def evaluate(horizon: int) -> tuple[FloatArray, Tail]:
+        if n_objects > consistent.MOMENTS_UP_TO:
+            s = consistent.joint_survival(horizon, pr.p_s, pr.p_db, h, n_robots, n_objects)
+            return s, Tail("geometric", ratio=rho)
         g = consistent.delivery_moments(horizon, pr.p_s, pr.p_db, h, n_robots, n_objects)
         return consistent.survival_from_moments(g, n_objects), Tail("geometric", ratio=rho)
 
