@@ -51,6 +51,10 @@ def test_invariants(p):
             assert np.all((w >= 0) & (w <= SEEN)), "w outside {0} or (0, 99]"
             assert np.all((w > 0) == (m.tau > 0)), "w > 0 exactly where tau > 0"
         assert len(set(sim.objects.zones)) == sim.n_objects
+        # the trace always holds the database's current counts (its change points are exact)
+        assert (sim.trace.correct[-1], sim.trace.incorrect[-1]) == sim.database.score(
+            sim.objects.zones
+        )
 
     out = sim.run(observe)
     n_obj, nz, n = sim.n_objects, sim.n_zones, p["n"]

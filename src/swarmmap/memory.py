@@ -210,18 +210,19 @@ class ArrayMemory(Memory):
         lo = float(np.minimum.reduce(positive))
         return ((hi - lo) / 2.0 + float(np.add.reduce(positive)) / positive.size) / 2.0
 
-    def _known_mask(self) -> np.ndarray | None:
+    def known_mask(self) -> np.ndarray | None:
+        """Boolean array of the known zones (w > H and w > STALE); None when no w > 0."""
         h = self.threshold()
         if h is None:
             return None
         return np.asarray(self.w) > max(h, STALE)
 
     def known(self) -> set[int]:
-        mask = self._known_mask()
+        mask = self.known_mask()
         return set() if mask is None else set(np.flatnonzero(mask).tolist())
 
     def score(self, object_zones: Sequence[int]) -> tuple[int, int]:
-        mask = self._known_mask()
+        mask = self.known_mask()
         if mask is None:
             return 0, 0
         n_known = int(np.count_nonzero(mask))

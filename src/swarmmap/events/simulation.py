@@ -183,6 +183,8 @@ class Simulation:
         self._relocations: Iterator[tuple[float, int]] = iter(())
         self._stopping = False
         self._stop_step = 0
+        self._db_known_mask: np.ndarray | None = None  # the database's known zones, cached
+        self._db_n_known = 0
 
         self.n_cross_ring = [0] * rates.n_rings
         self.n_sighting = 0
@@ -474,8 +476,12 @@ class Simulation:
         acc = step - 1
         lazy = not self.plain
         if lazy:
-            self.settle_zone(old, acc)
-            self.settle_zone(new, acc)
+            for z in (old, new):
+                if self.n_robots > 6:  # numpy's fixed cost per call pays off from ~6 robots
+                    self.settle_zone(z, acc)
+                else:
+                    for r in range(self.n_robots):
+                        self.settle(r, z, acc)
         self._flush_zone(old)
         self._flush_zone(new)
         self.obj_at[old], self.obj_at[new] = -1, i
@@ -500,11 +506,18 @@ class Simulation:
                 self._sgen[idx] += 1
                 self._timer(step + src() - 1 + SIGHTING, self._on_sighting, (r, i, self._sgen[idx]))
         t_rec = min(max(t_s, (step - 1) * self.step_s), step * self.step_s)
-        self._score(step, t_rec)
+        self._score(step, t_rec, weights_changed=False)
 
-    def _score(self, step: int, t_s: float) -> None:
-        correct, incorrect = self.database.score(self.objects.zones)
-        self.trace.record(t_s, correct, incorrect)
+    def _score(self, step: int, t_s: float, weights_changed: bool = True) -> None:
+        """Record the database's (correct, incorrect) at ``t_s``; the known zones are
+        recomputed only when its weights changed (a relocation moves objects, not weights)."""
+        if weights_changed:
+            mask = self.database.known_mask()
+            self._db_known_mask = mask
+            self._db_n_known = 0 if mask is None else int(np.count_nonzero(mask))
+        mask = self._db_known_mask
+        correct = 0 if mask is None else sum(1 for z in self.objects.zones if mask[z])
+        self.trace.record(t_s, correct, self._db_n_known - correct)
         if self.stop_when_learned and self.trace.learned and not self._stopping:
             # Stop once the current event is done, before any other of this step.
             self._stopping = True
