@@ -64,6 +64,9 @@ FloatArray = NDArray[Any]  # float64 arrays; Any keeps numpy's operator stubs qu
 
 _NEGLIGIBLE = 1e-13  # R below this is taken as 0 (the tail of its integral is below 1e-10 s)
 _MAX_STEPS = 1 << 22
+_MAX_MOVES = 10**4
+"""Relocations a series follows one by one (:meth:`DynamicModel._walk`, ~0.1-1 ms each and
+its state kept per move); the paper's series have 40 (figure 8) to 100 (figure 5)."""
 _MAX_CELLS = 1 << 24
 """Cells of P / M in a run's mean field (:meth:`DynamicModel._fluid`): 5000 P at the paper's
 P = 420 s in the big arena is 2.4e6; --duration 1e300 asked numpy for an impossible array."""
@@ -445,6 +448,15 @@ class DynamicModel:
         """The moves in time order with the mean-field state just after each (module
         docstring): yields (time, arrival times, knowns-at-arrival, stale zones) where stale
         zones are (move time, mass) pairs."""
+        n_moves = len(phases_s) * until_s / self.period_s
+        if n_moves > _MAX_MOVES:
+            raise ConfigError(
+                "--duration",
+                until_s,
+                f"at most {_MAX_MOVES * self.period_s / len(phases_s):.3g} s for a series at "
+                f"P = {self.period_s:g} s ({_MAX_MOVES} relocations of the {len(phases_s)} "
+                "objects, followed one by one)",
+            )
         moves = sorted(
             (float(t), j)
             for j, p in enumerate(phases_s)
