@@ -92,13 +92,15 @@ def chains(sim: Simulation) -> list[float]:
 def per_event(args):
     ratios, rows = [], []
     for _ in range(args.repeat):
-        dt, events, out, sim = timed_run("big", 15, 140.0, args.duration)
+        dt, events, out, sim = timed_run("big", 15, args.period, args.duration)
         bare_dt, bare_events = bare_simpy(chains(sim), events)
         per, bare = dt / events, bare_dt / bare_events
         ratios.append(per / bare)
         rows.append((per, bare, events, sum(out.events.values()), out.extra["steps"], dt))
     per, bare, events, n_events, steps, dt = rows[len(rows) // 2]
-    print(f"local, big arena, 15 robots, P = 140 s, {args.duration:.0f} s ({steps} steps)")
+    print(
+        f"local, big arena, 15 robots, P = {args.period:g} s, {args.duration:.0f} s ({steps} steps)"
+    )
     print(f"  processes (timeout chains): {len(chains(sim))}; simpy events {events}")
     print(f"  event run: {per * 1e6:.2f} us per simpy event; bare simpy: {bare * 1e6:.2f} us")
     print(
@@ -111,10 +113,16 @@ def per_event(args):
     )
     print(f"  per step: {dt / steps * 1e6:.1f} us = {dt / steps / bare:.1f} bare simpy events")
     if args.profile:
-        sim = make("big", 15, 140.0, args.duration)
-        prof = cProfile.Profile()
+        sim = make("big", 15, args.period, args.duration)
+        prof = cProfile.Profile(time.process_time)
         prof.runcall(sim.run)
-        pstats.Stats(prof).sort_stats("tottime").print_stats(15)
+        stats = pstats.Stats(prof)
+        total = stats.total_tt
+        print("  profile (cProfile, cumulative share of the run):")
+        for name in ("_on_meeting", "_on_database", "_on_relocation", "_on_radio", "_on_sighting"):
+            cum = sum(v[3] for k, v in stats.stats.items() if k[2] == name)
+            print(f"    {name:15s} {cum / total:5.1%}")
+        stats.sort_stats("tottime").print_stats(12)
 
 
 FIG5 = {
@@ -160,6 +168,7 @@ def figure5(args):
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
     ap.add_argument("--duration", type=float, default=20000.0, help="simulated seconds")
+    ap.add_argument("--period", type=float, default=140.0, help="P of the cost-per-event run [s]")
     ap.add_argument("--repeat", type=int, default=3, help="alternations of run and bare loop")
     ap.add_argument("--profile", action="store_true", help="print a cProfile of one run")
     ap.add_argument("--figure5", action="store_true", help="extrapolate Figure 5's cost")

@@ -166,8 +166,8 @@ class ArrayMemory(Memory):
         newer = tau_o > self.tau
         if not np.count_nonzero(newer):
             return False
-        np.copyto(self.w, self._told(w_o), where=newer)
-        np.copyto(self.tau, tau_o, where=newer)
+        np.copyto(self.w, self._told(w_o), where=newer)  # type: ignore[arg-type]
+        np.copyto(self.tau, tau_o, where=newer)  # type: ignore[arg-type]
         return True
 
     def _told(self, w_o: np.ndarray) -> np.ndarray:
@@ -175,8 +175,8 @@ class ArrayMemory(Memory):
         return (self.w + w_o) * 0.5
 
     def copy_from(self, other: Memory) -> None:
-        np.copyto(self.w, np.asarray(other.w, dtype=float))
-        np.copyto(self.tau, np.asarray(other.tau, dtype=float))
+        np.copyto(self.w, np.asarray(other.w, dtype=float))  # type: ignore[arg-type]
+        np.copyto(self.tau, np.asarray(other.tau, dtype=float))  # type: ignore[arg-type]
 
     def forget_where(self, crossed: np.ndarray, t: np.ndarray | float) -> int:
         """Rule 2 at every zone of the boolean mask ``crossed`` (at times ``t``), vectorised.
@@ -188,7 +188,7 @@ class ArrayMemory(Memory):
         hit = np.logical_and(crossed, w > 0.0)
         changed = int(np.count_nonzero(hit)) - int(np.count_nonzero(w[hit] == STALE))
         np.copyto(w, STALE, where=hit)
-        np.copyto(self.tau, t, where=hit)
+        np.copyto(self.tau, t, where=hit)  # type: ignore[arg-type]
         return changed
 
     def known_entries(self) -> list[int]:
