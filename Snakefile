@@ -4,7 +4,11 @@ from snakemake.utils import min_version
 min_version("9.0")
 
 
-configfile: "config/config.yaml"
+# The quick profile unless a profile is given: `--configfile config/paper.yaml` replaces it
+# (keys left out take the schema's defaults, not the quick profile's).
+if not workflow.overwrite_configfiles:
+
+    configfile: "config/config.yaml"
 
 
 report: "workflow/report/workflow.rst"
@@ -14,6 +18,7 @@ include: "workflow/rules/common.smk"
 include: "workflow/rules/runs.smk"
 include: "workflow/rules/figures.smk"
 include: "workflow/rules/compare.smk"
+include: "workflow/rules/beyond.smk"
 include: "workflow/rules/report.smk"
 
 
@@ -23,3 +28,4 @@ rule all:
         LAYOUT.resolved_config(),
         get_figure_outputs(),
         get_compare_outputs(),
+        get_beyond_outputs(),

@@ -24,3 +24,11 @@ figures:
   fig6: {robots: [1, 4], runs: 2, duration_s: null}
   fig7: {robots: [1, 2], periods_s: [50, 100], changes: 2, runs: 2}
   fig8: {robots: [1, 2], period_s: 100, changes: 2, runs: 2}   # figure 7's runs at P = 100 s
+
+beyond:                       # issue 6 (docs/beyond.md): tiny grids, a few seconds each
+  calibration: {small_robots: [2], big_robots: [3], square_robots: [2], runs: 1, duration_s: 100}
+  boundaries: {arenas: [small, square], max_robots: 3, n_periods: 5, event_robots: [2],
+               event_n_periods: 2, event_runs: 1, event_changes: 2, burn_in_periods: 1}
+  optimum: {arenas: [square], event_arenas: [square], event_runs: 10, max_robots: 30,
+            variants: [as_printed]}
+  sensitivity: {arenas: [small, square], robots: [2], variants: [consistent]}

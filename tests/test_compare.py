@@ -239,3 +239,28 @@ def test_fluctuation_claim():
     assert cards["event"]["verdict"] == "PASS"
     assert cards["sensor"]["verdict"] == "FAIL"
     assert "N=1: 1.21" in cards["event"]["evidence"]
+
+
+def test_model_cdfs_are_the_models_learning_time_distribution():
+    from pathlib import Path
+
+    from swarmmap import sweeps
+    from swarmmap.analytic import model_result
+    from swarmmap.compare import model_cdfs
+    from swarmmap.config import load_config
+
+    cfg = load_config(Path(__file__).resolve().parents[1] / "config" / "smoke.yaml")
+    plans = sweeps.plan(cfg, ["analytic"])
+    cdfs = model_cdfs(cfg, [plans["fig6"].as_dict()])
+    assert {k[3] for k in cdfs} == {"as_printed", "consistent", "as_printed_ps1.2"}
+    cdf = cdfs[("fig6", "square", 1, "consistent")]
+    t = np.linspace(0, 5000, 20001)
+    p = cdf(t)
+    assert p[0] == 0.0
+    assert np.all(np.diff(p) >= 0)
+    assert p[-1] == pytest.approx(1.0, abs=1e-6)
+    mean = np.trapezoid(1 - p, t)  # E[T] = integral of the survival
+    want = model_result(cfg, "global", "square", 1, variant="consistent")["mean_time_s"]
+    assert mean == pytest.approx(want, rel=0.02)
+    fit = cdfs[("fig6", "square", 1, "as_printed_ps1.2")]
+    assert fit(200.0) > cdfs[("fig6", "square", 1, "as_printed")](200.0)  # larger P_s: faster

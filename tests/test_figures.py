@@ -56,7 +56,8 @@ def test_figure_axes_follow_the_captions(tables):
     assert any("paper's fit" in t for t in _legend_texts(fig6))
     assert any("--ideal" in t for t in _legend_texts(fig6))
     fig8 = draw("fig8", tables["fig8"])
-    assert len([ax for ax in fig8.axes if ax.get_visible()]) == 3  # robots 1, 2, 4
+    panels = {r["panel"] for r in tables["fig8"]}
+    assert len([ax for ax in fig8.axes if ax.get_visible()]) == len(panels)  # one per N_r
 
 
 def test_error_bars_only_on_simulations(tables):

@@ -13,8 +13,8 @@ values, for every pair of series of which at least one is simulated:
   a side) and, for learning times, the two-sample Kolmogorov-Smirnov test (``ks_2samp``);
 - a simulation against the analytic model: the model's value is exact (an expectation, not a
   sample), so Welch's test reduces to the one-sample t-test of the runs against it
-  (``ttest_1samp``); for learning times, when the model's distribution is known (its CDF in the
-  analytic sweep file), the one-sample KS test of the runs against it (``kstest``).
+  (``ttest_1samp``); for learning times, the one-sample KS test of the runs against the model's
+  own distribution P_success(T) (``kstest``; :func:`model_cdfs`).
 
 Censored learning times (a run that did not learn) are left out of the tests and counted.
 
@@ -53,7 +53,7 @@ from __future__ import annotations
 
 import math
 from collections import defaultdict
-from collections.abc import Iterable, Mapping, Sequence
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from itertools import combinations
 from typing import Any
@@ -71,6 +71,7 @@ __all__ = [
     "compare_points",
     "comparison_markdown",
     "falls",
+    "model_cdfs",
     "saturates",
     "scorecard",
     "write_comparison",
@@ -261,6 +262,43 @@ def compare_points(
             out.append(
                 _pair_row(key, a, b, values[key][a], values[key][b], censored[key], cdf, alpha)
             )
+    return out
+
+
+def model_cdfs(
+    config: Mapping[str, Any], plans: Iterable[Mapping[str, Any]]
+) -> dict[tuple, Callable[[Any], Any]]:
+    """The model's learning-time CDF, P_success(T), at every analytic learning-time point.
+
+    Keys are ``(figure, panel, n_robots, variant)`` as :func:`compare_points` wants them;
+    values map seconds to P(T <= t), linear between the model's steps (sections 3.1, 3.2).
+    """
+    from swarmmap.analytic import learning_time
+    from swarmmap.config import apply_overrides, validate
+    from swarmmap.geometry import arena_from_config, constants_from_config, primitives
+    from swarmmap.sweeps import FigurePlan
+
+    out: dict[tuple, Callable[[Any], Any]] = {}
+    for plan in map(FigurePlan.from_dict, plans):
+        for panel in plan.panels:
+            if panel.kind != "learning_time":
+                continue
+            for a in panel.analytic:
+                cfg = validate(apply_overrides(config, a.overrides)) if a.overrides else config
+                arena = arena_from_config(a.arena, cfg)
+                const = constants_from_config(cfg)
+                lt = learning_time(
+                    primitives(arena, const),
+                    a.comm,  # type: ignore[arg-type]
+                    a.n_robots,
+                    arena.n_objects,
+                    a.model_variant,  # type: ignore[arg-type]
+                    const.interference_exponent,
+                )
+                t_s, p = np.asarray(lt.time_s, float), np.asarray(lt.p_success, float)
+                out[(plan.name, panel.name, a.n_robots, a.variant)] = lambda x, t_s=t_s, p=p: (
+                    np.interp(x, t_s, p, left=0.0, right=float(p[-1]))
+                )
     return out
 
 
@@ -599,16 +637,24 @@ def write_comparison(
     csv_path: str,
     scorecard_path: str,
     md_path: str,
+    model_config: str | None = None,
+    plans: Iterable[Mapping[str, Any]] = (),
 ) -> None:
-    """Read the figures' tables, write comparison.csv, scorecard.csv and comparison.md."""
+    """Read the figures' tables, write comparison.csv, scorecard.csv and comparison.md.
+
+    With ``model_config`` (the analytic backend's config file) and the figures' ``plans``, the
+    learning times are also tested against the model's distribution (:func:`model_cdfs`).
+    """
     from pathlib import Path
 
+    from swarmmap.config import load_config
     from swarmmap.tables import read_table, write_table
 
     th = Thresholds.from_config(thresholds)
     tables = [r for p in table_paths for r in read_table(p)]
     runs = [r for p in runs_paths for r in read_table(p)]
-    comparison = compare_points(runs, th.alpha)
+    cdfs = model_cdfs(load_config(model_config), plans) if model_config else None
+    comparison = compare_points(runs, th.alpha, cdfs)
     cards = scorecard(tables, runs, th)
     write_table(csv_path, COMPARISON_COLUMNS, comparison)
     write_table(scorecard_path, SCORECARD_COLUMNS, cards)

@@ -58,6 +58,17 @@ def get_table_inputs(wildcards):
     return inputs
 
 
+def get_compare_inputs(wildcards):
+    """Every figure's tables and, with the analytic backend, its config (the model's CDFs)."""
+    inputs = {
+        "tables": [LAYOUT.table(f) for f in FIGURES],
+        "runs": [LAYOUT.runs_table(f) for f in FIGURES],
+    }
+    if "analytic" in BACKENDS:
+        inputs["model_config"] = LAYOUT.run_config("analytic")
+    return inputs
+
+
 def get_figure_outputs():
     return [LAYOUT.figure(f, ext) for f in FIGURES for ext in ("png", "pdf")]
 

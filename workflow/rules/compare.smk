@@ -3,8 +3,7 @@
 
 rule compare:
     input:
-        tables=expand(LAYOUT.table("{figure}"), figure=FIGURES),
-        runs=expand(LAYOUT.runs_table("{figure}"), figure=FIGURES),
+        unpack(get_compare_inputs),
     output:
         csv=report(
             LAYOUT.comparison_csv(),
@@ -28,5 +27,6 @@ rule compare:
     params:
         thresholds=config["comparison"],
         profile=config["profile"],
+        plans=[PLANS[f].as_dict() for f in FIGURES],
     script:
         "../scripts/compare.py"

@@ -13,4 +13,6 @@ with job_log(sm.log[0]):
         csv_path=sm.output.csv,
         scorecard_path=sm.output.scorecard,
         md_path=sm.output.md,
+        model_config=getattr(sm.input, "model_config", None),
+        plans=sm.params.plans,
     )
