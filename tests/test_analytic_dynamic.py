@@ -15,6 +15,7 @@ from swarmmap.analytic.dynamic import (
     GridFunction,
     forgetting_survival,
     relocations,
+    stale_quiet,
 )
 from swarmmap.config import load_config
 from swarmmap.environment import Objects
@@ -67,7 +68,7 @@ def test_relocations_match_the_environment(cfg):
 def test_no_forgetting_counts_every_move():
     """F = 1 (learned at once), R = 1 (never forgotten), no reoccupation: incorrect = the number
     of moves so far; averaged over the phases and a run of 10 P it is 5 per object."""
-    dm = DynamicModel(1.0, 10.0, 3, math.inf, np.ones(20), np.ones(2), never_forgets=True)
+    dm = DynamicModel(1.0, 10.0, 3, math.inf, np.ones(20), np.ones(2), forgetting_after=1.0)
     c, i = dm.mean_counts(100.0)
     assert c == pytest.approx(3.0)
     assert i == pytest.approx(15.0, rel=2e-3)
@@ -137,8 +138,9 @@ def test_stationary_is_the_long_run_limit(cfg):
 def test_forgetting_delay_by_hand():
     """One robot, one zone size: the database forgets in step C + G - 1, C the first crossing
     (Geometric(a_z)) and G the meetings' count from that step on (Geometric(P_db), the same
-    step included), so sum_T R(T) = 1/a_z + 1/P_db - 1; globally R is geometric with rate
-    N_r a_z (1-P_s)^(N_s(N_r-1))."""
+    step included), so sum_T R(T) = 1/a_z + 1/P_db - 1. Globally each robot tells once, at its
+    first crossing, heard with the chance sigma that nobody else broadcasts:
+    R(T) = (1 - sigma (1 - (1-a_z)^T))^N_r, which never reaches 0 with two robots or more."""
     pr = Primitives(p_s=0.01, p_r=0.04, p_db=0.05, p_c=0.3, step_s=1.0)
     r = forgetting_survival(pr, "local", 1, 4, [0.02, 0.02], 5000)
     assert r[0] == 1.0
@@ -146,9 +148,45 @@ def test_forgetting_delay_by_hand():
     assert np.all(np.diff(r) <= 0)
     assert r.sum() == pytest.approx(1 / 0.02 + 1 / 0.05 - 1, rel=1e-9)
     g = forgetting_survival(pr, "global", 3, 4, [0.02], 5000, "broadcast")
-    rate = 3 * 0.02 * 0.99 ** (4 * 2)
-    assert g.sum() == pytest.approx(1 / rate, rel=1e-9)
+    sigma = 0.99 ** (4 * 2)
+    t = np.arange(5000)
+    np.testing.assert_allclose(g, (1 - sigma * (1 - 0.98**t)) ** 3, rtol=1e-12)
+    assert g[-1] == pytest.approx((1 - sigma) ** 3, rel=1e-9)
+    one = forgetting_survival(pr, "global", 1, 4, [0.02], 5000, "broadcast")
+    assert one.sum() == pytest.approx(1 / 0.02, rel=1e-9)  # alone: never jammed
     assert np.all(forgetting_survival(pr, "global", 3, 4, [0.02], 50, "none") == 1.0)
+
+
+def test_stale_broadcasts_jam_like_sightings(cfg):
+    """Global broadcast forgetting: a robot tells its forgetting once per held zone; with
+    sigma = (q^N_s (1 - beta))^(N_r-1) the chance that nobody else broadcasts,
+    beta = (N_s / P) F(P) (1 - (1-sigma)^N_r) / (sigma N_r) per robot and step."""
+    arena, pr = setup(cfg, "square")
+    rates = arena.zones.areas_m2 / arena.area_m2
+    for n, period in ((2, 50.0), (4, 50.0), (4, 200.0)):
+        sigma = stale_quiet(pr, n, 4, period, rates)
+        q4 = (1 - pr.p_s) ** 4
+        beta = 1 - (sigma ** (1 / (n - 1))) / q4
+        learned = 1 - (1 - n * pr.p_s * sigma) ** (period / pr.step_s)
+        tellings = (1 - (1 - sigma) ** n) / sigma
+        assert beta == pytest.approx(4 * pr.step_s / period * learned * tellings / n, rel=1e-9)
+        assert sigma < q4 ** (n - 1)
+    assert stale_quiet(pr, 1, 4, 50.0, rates) == 1.0
+
+
+def test_held_zones_lose_the_robots_that_told(cfg):
+    """A zone still held when an object moved in can be told only by robots that have not
+    crossed it since it was vacated: with one robot that is always the case (R_held = R);
+    with four, R_held stays higher."""
+    arena, pr = setup(cfg, "square")
+    one = dynamic_model(pr, arena, "global", 1, 4, 100.0, "consistent")
+    np.testing.assert_allclose(one.held, one.forgetting, rtol=1e-12)
+    four = dynamic_model(pr, arena, "global", 4, 4, 100.0, "consistent")
+    assert np.all(four.held >= four.forgetting - 1e-15)
+    assert four.held_after > four.forgetting_after > 0
+    small, pr_small = setup(cfg, "small")
+    local = dynamic_model(pr_small, small, "local", 4, 4, 100.0, "consistent")
+    assert local.held is None  # local: a robot marks a stale entry again at every crossing
 
 
 def test_single_object_cdf_as_printed_is_equation_1_with_one_object(cfg):

@@ -35,6 +35,7 @@ total stale mass, which is E[incorrect]:
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -55,7 +56,9 @@ __all__ = [
     "GridFunction",
     "dynamic_model",
     "forgetting_survival",
+    "held_forgetting",
     "relocations",
+    "stale_quiet",
 ]
 
 GLOBAL_FORGETTING = ("broadcast", "none")
@@ -187,12 +190,15 @@ def forgetting_survival(
     zone_rates: Sequence[float] | FloatArray,
     horizon: int,
     global_forgetting: GlobalForgetting = "broadcast",
+    quiet: float | None = None,
 ) -> FloatArray:
     """R(T), T = 0..horizon-1: the database still takes a vacated zone for occupied after T
     steps of opportunity (a crossing and a database meeting may fall in the same step).
 
     ``zone_rates`` are the per-step probabilities a_z = S_zone / A of crossing each zone an
-    object may leave (one entry per usable zone); R is their average.
+    object may leave (one entry per usable zone); R is their average. ``quiet`` (global,
+    broadcast) is the probability that no other robot broadcasts in a step, by default
+    (1-P_s)^(N_s (N_r-1)) (sightings only).
     """
     pr = primitives
     t = np.arange(horizon, dtype=float)
@@ -207,8 +213,11 @@ def forgetting_survival(
             _, s_l = local.p_l_success(crossed, pr.p_db, normalised=False)
             r = s_l[1:] ** n_robots
         elif global_forgetting == "broadcast":
-            rate = min(1.0, n_robots * a_z * (1.0 - pr.p_s) ** (n_objects * (n_robots - 1)))
-            r = np.exp(t * math.log1p(-rate)) if rate < 1 else (t == 0).astype(float)
+            # each robot tells its forgetting once, at its first crossing (rule 2 leaves it
+            # w = 1), and is heard iff no other robot broadcasts in that step
+            heard = (1.0 - pr.p_s) ** (n_objects * (n_robots - 1)) if quiet is None else quiet
+            crossed = -np.expm1(t * math.log1p(-a_z)) if a_z < 1 else (t > 0).astype(float)
+            r = (1.0 - heard * crossed) ** n_robots
         else:
             r = np.ones(horizon)
         out += count * r
@@ -234,11 +243,16 @@ class DynamicModel:
     object_cdf
         F after k steps of opportunity, k = 0.., long enough to cover one period.
     forgetting
-        R after k steps; 0 beyond the grid (it is below 1e-13 there), or 1 for ever when
-        ``never_forgets``.
+        R after k steps; beyond the grid it has reached ``forgetting_after`` to 1e-13 (0 when
+        the database always forgets in the end, 1 when it never does).
     n_free
         Usable zones not holding an object, among which a moving object picks its new zone
         (``inf``: reoccupation ignored; 0: objects cannot move).
+    held, held_after
+        R for the part of a vacated zone's mass that the database held when the object moved
+        in and that was not seen since (None: the same R). Under global broadcast forgetting
+        only robots that had not yet told its forgetting can still tell it (they tell entries
+        with w > 1 only): see :func:`held_forgetting`.
     """
 
     step_s: float
@@ -247,7 +261,13 @@ class DynamicModel:
     n_free: float
     object_cdf: FloatArray
     forgetting: FloatArray
-    never_forgets: bool = False
+    forgetting_after: float = 0.0
+    held: FloatArray | None = None
+    held_after: float = 0.0
+
+    @property
+    def never_forgets(self) -> bool:
+        return self.forgetting_after >= 1.0
 
     @property
     def F(self) -> GridFunction:  # noqa: N802 - the paper-style name of a distribution
@@ -255,7 +275,13 @@ class DynamicModel:
 
     @property
     def R(self) -> GridFunction:  # noqa: N802
-        return GridFunction(self.forgetting, self.step_s, 1.0 if self.never_forgets else 0.0)
+        return GridFunction(self.forgetting, self.step_s, self.forgetting_after)
+
+    @property
+    def R_held(self) -> GridFunction:  # noqa: N802
+        if self.held is None:
+            return self.R
+        return GridFunction(self.held, self.step_s, self.held_after)
 
     @property
     def _inv_free(self) -> float:
@@ -289,10 +315,13 @@ class DynamicModel:
             return np.asarray(b, dtype=float) - np.asarray(a, dtype=float)
         return self.n_free * self.period_s / self.n_objects * (self._psi(a) - self._psi(b))
 
-    def _kernel_integral(self) -> float:
-        """J = int_0^inf R(s) theta(s) ds: a vacated zone's mean time as an incorrect one."""
-        R = self.R
-        n = len(self.forgetting)
+    def _kernel_integral(self, held: bool = False) -> float:
+        """J = int_0^inf R(s) theta(s) ds: a vacated zone's mean time as an incorrect one
+        (``held``: with R_held)."""
+        R = self.R_held if held else self.R
+        values = self.held if held and self.held is not None else self.forgetting
+        after = self.held_after if held and self.held is not None else self.forgetting_after
+        n = len(values)
         edges = np.arange(n + 1) * self.step_s
         # R is linear on each cell; theta smooth: Simpson on each cell (error ~ (dx/P)^4)
         lo, hi = edges[:-1], edges[1:]
@@ -304,18 +333,24 @@ class DynamicModel:
                 * (R(lo) * self.theta(lo) + 4 * R(mid) * self.theta(mid) + R(hi) * self.theta(hi))
             )
         )
-        if self.never_forgets:
+        if after > 0:
             j += (
-                float(self._theta_integral(np.array(edges[-1]), np.array(np.inf)))
+                after * float(self._theta_integral(np.array(edges[-1]), np.array(np.inf)))
                 if (self._inv_free > 0)
                 else math.inf
             )
         return j
 
+    def _reoccupation_integral(self) -> float:
+        """int_0^inf theta(s) ds = n P / N_s: a zone's mean time until an object moves in."""
+        if self._inv_free == 0.0:
+            return math.inf
+        return self.n_free * self.period_s / self.n_objects
+
     def mean_forgetting_delay_s(self) -> float:
         """int_0^inf R(s) ds, the mean time a known vacated zone stays counted if no object
         moves into it [s]."""
-        if self.never_forgets:
+        if self.forgetting_after > 0:
             return math.inf
         return float(self.R.integral(len(self.forgetting) * self.step_s))
 
@@ -341,16 +376,18 @@ class DynamicModel:
         return self.n_objects * float(self.F.integral(duration_s)) / duration_s, 0.0
 
     def _stationary(self) -> tuple[float, float]:
-        """The fixed point: stale mass u = (N_s / P) J pi with pi = 1 - (1 - F(P))(1 - u/n)."""
+        """The fixed point u = (N_s / P) (F(P) J + (1 - F(P)) (u/n) J_b), J = int R theta and
+        J_b = J, or int theta when a held zone moved into must be re-seen to be forgotten."""
         P, n_obj, inv = self.period_s, self.n_objects, self._inv_free
         f_p = float(self.F(P))
         f_bar = float(self.F.integral(P)) / P
         j = self._kernel_integral()
-        if math.isinf(j):
+        j_b = self._kernel_integral(held=True) if self.held is not None else j
+        if math.isinf(j) or (inv > 0 and math.isinf(j_b)):
             return n_obj * f_bar, math.inf
-        a = n_obj * j / P
-        denom = 1.0 - a * (1.0 - f_p) * inv
-        u = a * f_p / denom if denom > 0 else (self.n_free if f_p > 0 else 0.0)
+        a = n_obj / P
+        denom = 1.0 - a * (1.0 - f_p) * inv * j_b
+        u = a * f_p * j / denom if denom > 0 else (self.n_free if f_p > 0 else 0.0)
         b = u * inv
         return n_obj * (b + (1.0 - b) * f_bar), u
 
@@ -376,7 +413,8 @@ class DynamicModel:
             )
         F, R = self.F, self.R
         # kernel: the mean over a move uniform in one cell and a time uniform in a later one
-        if self.never_forgets:  # theta falls by (1 - 1/n)^N_s a period: cut below 1e-16
+        sticky = self.held is not None and inv > 0
+        if self.forgetting_after > 0 or (sticky and self.held_after > 0):  # theta-bound span
             if 0 < inv < 1:
                 periods = math.log(1e-16) / (n_obj * math.log1p(-inv))
                 span = min(n_cells, math.ceil((periods + 1) * m))
@@ -384,16 +422,21 @@ class DynamicModel:
                 span = min(n_cells, 2 * m) if inv == 1 else n_cells
         else:
             span = min(n_cells, math.ceil(len(self.forgetting) * dx / cell) + 2)
-        # lag l: s = (l + x - y) cell with x, y uniform in a cell, on a k x k grid (R has kinks
-        # on the step grid: finer; theta alone is smooth)
-        k_sub = 8 if self.never_forgets else 32
-        sub = (np.arange(k_sub) + 0.5) / k_sub
-        kern = np.zeros(span)
-        for xi in sub:  # one row of the grid at a time keeps the memory at k * span
-            lag = np.arange(span)[:, None] + xi - sub[None, :]
-            s_lag = np.maximum(lag * cell, 0.0)
-            kern += np.where(lag >= 0, R(s_lag) * self.theta(s_lag), 0.0).mean(axis=1)
-        kern /= len(sub)
+
+        def kernel(decay: GridFunction, k_sub: int) -> FloatArray:
+            # lag l: s = (l + x - y) cell, x and y uniform in a cell, on a k x k grid
+            sub = (np.arange(k_sub) + 0.5) / k_sub
+            out = np.zeros(span)
+            for xi in sub:  # one row of the grid at a time keeps the memory at k * span
+                lag = np.arange(span)[:, None] + xi - sub[None, :]
+                s_lag = np.maximum(lag * cell, 0.0)
+                g = decay(s_lag) * self.theta(s_lag)
+                out += np.where(lag >= 0, g, 0.0).mean(axis=1)
+            return out / k_sub
+
+        # R has kinks on the step grid (finer sampling); theta alone is smooth
+        kern = kernel(R, 8 if self.forgetting_after > 0 else 32)
+        kern_b = kernel(self.R_held, 32) if sticky else kern
         # the first stay starts at t = 0, a step boundary: whole steps (floor), not interpolated
         edges = np.arange(m + 1) * cell
         f_first = np.diff(F.step_integral(edges)) / cell
@@ -401,13 +444,19 @@ class DynamicModel:
         u = np.zeros(n_cells)
         rate = n_obj / m  # moves per cell
         steady: tuple[int, float] | None = None
+
+        def spread(x: FloatArray, k: FloatArray) -> FloatArray:
+            return fftconvolve(x, k) if span > 256 else np.convolve(x, k)
+
         for start in range(0, n_cells, m):
             stop = min(start + m, n_cells)
             if start == 0:
-                pi = f_first[:stop]
+                add = spread(f_first[:stop], kern)
             else:
-                pi = 1.0 - (1.0 - f_p) * (1.0 - u[start - m : stop - m] * inv)
-            add = fftconvolve(pi, kern) if span > 256 else np.convolve(pi, kern)
+                # known when left: learned during the stay (F), or held on arrival (b) and
+                # never seen since, which sticks when it must be re-seen to be forgotten
+                held = (1.0 - f_p) * u[start - m : stop - m] * inv
+                add = spread(np.full(stop - start, f_p), kern) + spread(held, kern_b)
             end = min(n_cells, start + len(add))
             u[start:end] += rate * add[: end - start]
             if start >= 3 * m and stop - start == m:
@@ -447,7 +496,7 @@ class DynamicModel:
     def _walk(self, phases_s: Sequence[float], until_s: float):  # type: ignore[no-untyped-def]
         """The moves in time order with the mean-field state just after each (module
         docstring): yields (time, arrival times, knowns-at-arrival, stale zones) where stale
-        zones are (move time, mass) pairs."""
+        zones are (move times, masses, held): a held mass decays with R_held."""
         n_moves = len(phases_s) * until_s / self.period_s
         if n_moves > _MAX_MOVES:
             raise ConfigError(
@@ -467,28 +516,45 @@ class DynamicModel:
         known = np.zeros(n_obj)
         stale_t: list[float] = []
         stale_m: list[float] = []
-        F, R, dx, inv = self.F, self.R, self.step_s, self._inv_free
-        yield 0.0, arrive.copy(), known.copy(), (np.array(stale_t), np.array(stale_m))
+        stale_k: list[bool] = []
+        F, dx, inv = self.F, self.step_s, self._inv_free
+
+        def stale() -> tuple[FloatArray, FloatArray, NDArray[np.bool_]]:
+            return np.array(stale_t), np.array(stale_m), np.array(stale_k, dtype=bool)
+
+        yield 0.0, arrive.copy(), known.copy(), stale()
         if self.n_free <= 0:
             return
         for r, j in moves:
             k_r = int(_first_step(r, dx))
             before = k_r - int(_first_step(arrive[j], dx))  # steps spent in the old zone
-            pi = 1.0 - (1.0 - float(F.at_steps(np.array(before)))) * (1.0 - known[j])
+            seen = float(F.at_steps(np.array(before)))
+            held = (1.0 - seen) * known[j]  # held on arrival, not seen since
             if stale_t:
-                st = np.array(stale_t)
-                mass = np.array(stale_m) * R.at_steps(k_r - _first_step(st, dx))
+                st, sm, sk = stale()
+                mass = sm * self._decay(k_r - _first_step(st, dx), sk)
                 u = float(mass.sum())
-                keep = mass > 1e-15  # forgotten, or taken by other objects
+                keep = (mass > 1e-15).tolist()  # forgotten, or taken by other objects
                 stale_t = [t for t, k in zip(stale_t, keep, strict=True) if k]
                 stale_m = [w * (1.0 - inv) for w, k in zip(stale_m, keep, strict=True) if k]
+                stale_k = [f for f, k in zip(stale_k, keep, strict=True) if k]
             else:
                 u = 0.0
             known[j] = u * inv
             arrive[j] = r
-            stale_t.append(r)
-            stale_m.append(pi)
-            yield r, arrive.copy(), known.copy(), (np.array(stale_t), np.array(stale_m))
+            if self.held is not None:
+                stale_t += [r, r]
+                stale_m += [seen, held]
+                stale_k += [False, True]
+            else:
+                stale_t.append(r)
+                stale_m.append(seen + held)
+                stale_k.append(False)
+            yield r, arrive.copy(), known.copy(), stale()
+
+    def _decay(self, steps: NDArray[np.int64], held: NDArray[np.bool_]) -> FloatArray:
+        """R after ``steps`` steps, R_held for the held masses."""
+        return np.where(held, self.R_held.at_steps(steps), self.R.at_steps(steps))
 
     def series(
         self, phases_s: Sequence[float], times_s: Sequence[float] | FloatArray
@@ -503,10 +569,10 @@ class DynamicModel:
         incorrect = np.zeros_like(t)
         if t.size == 0:
             return correct, incorrect
-        F, R, dx = self.F, self.R, self.step_s
+        F, dx = self.F, self.step_s
         k_t = _steps_of(t, dx)
         states = list(self._walk(phases_s, float(t.max())))
-        for i, (r, arrive, known, (st, sm)) in enumerate(states):
+        for i, (r, arrive, known, (st, sm, sk)) in enumerate(states):
             end = states[i + 1][0] if i + 1 < len(states) else np.inf
             sel = (t >= r) & (t < end) if i else (t < end)
             if not sel.any():
@@ -519,7 +585,7 @@ class DynamicModel:
             correct[sel] = np.sum(1.0 - (1.0 - f) * (1.0 - known[None, :]), axis=1)
             if st.size:
                 rs = np.maximum(kt - _first_step(st, dx)[None, :] + 1, 0)
-                incorrect[sel] = np.sum(sm[None, :] * R.at_steps(rs), axis=1)
+                incorrect[sel] = np.sum(sm[None, :] * self._decay(rs, sk[None, :]), axis=1)
         return correct, incorrect
 
     def run_means(self, phases_s: Sequence[float], duration_s: float) -> tuple[float, float]:
@@ -530,7 +596,7 @@ class DynamicModel:
         states = list(self._walk(phases_s, D))
         bounds = [s[0] for s in states] + [D]
         c_int = i_int = 0.0
-        for i, (_, arrive, known, (st, sm)) in enumerate(states):
+        for i, (_, arrive, known, (st, sm, sk)) in enumerate(states):
             lo, hi = bounds[i], bounds[i + 1]
             if hi <= lo:
                 continue
@@ -547,8 +613,77 @@ class DynamicModel:
             c_int += float(np.sum(width[:, None] * (1.0 - (1.0 - f) * (1.0 - known[None, :]))))
             if st.size:
                 rs = np.maximum(ks[:, None] - _first_step(st, dx)[None, :] + 1, 0)
-                i_int += float(np.sum(width[:, None] * sm[None, :] * self.R.at_steps(rs)))
+                i_int += float(np.sum(width[:, None] * sm[None, :] * self._decay(rs, sk[None, :])))
         return c_int / D, i_int / D
+
+
+def stale_quiet(
+    primitives: Primitives,
+    n_robots: int,
+    n_objects: int,
+    period_s: float,
+    zone_rates: Sequence[float] | FloatArray,
+) -> float:
+    """Global communication with broadcast forgetting: the probability that none of the other
+    N_r - 1 robots broadcasts in a step, sightings and stale entries together (stationary).
+
+    A robot broadcasts a sighting with 1 - (1-P_s)^N_s and a stale entry with beta. Every
+    relocation leaves, with the probability pi that the database (and so every robot) knew the
+    zone, a zone each robot tells about at its first crossing until one telling is heard: with
+    sigma the chance of being heard, E[tellings] = (1 - (1 - sigma)^N_r) / sigma. So
+    beta = (N_s / P) pi E[tellings] / N_r per robot and step, with pi the single-object F(P)
+    and sigma = ((1-P_s)^N_s (1 - beta))^(N_r - 1): a fixed point, found by iteration.
+    """
+    pr = primitives
+    if n_robots < 2:
+        return 1.0
+    q_all = (1.0 - pr.p_s) ** n_objects
+    moves = n_objects * pr.step_s / period_s  # relocations per step
+    steps = period_s / pr.step_s
+    beta = 0.0
+    for _ in range(200):
+        sigma = (q_all * (1.0 - beta)) ** (n_robots - 1)
+        learned = -math.expm1(steps * math.log1p(-min(n_robots * pr.p_s * sigma, 1.0)))
+        tellings = (1.0 - (1.0 - sigma) ** n_robots) / sigma if sigma > 0 else n_robots
+        new = min(0.999, moves * learned * tellings / n_robots)
+        if abs(new - beta) < 1e-14:
+            break
+        beta = new
+    del zone_rates  # every robot eventually crosses every zone: the count needs no rate
+    return (q_all * (1.0 - beta)) ** (n_robots - 1)
+
+
+def held_forgetting(
+    model: DynamicModel,
+    n_robots: int,
+    quiet: float,
+    zone_rates: Sequence[float] | FloatArray,
+    horizon: int,
+) -> tuple[FloatArray, float]:
+    """R_held for global broadcast forgetting: a zone the database still held k steps after it
+    was vacated, when an object moved in, has lost the robots that crossed it since (each told,
+    unheard, and now holds w = 1). Given the zone was not forgotten, a robot can still tell
+    with p(k) = (1-a)^k / (1 - sigma (1 - (1-a)^k)); averaged over the held mass's ages
+    (weights R theta), p_bar gives R_held(s) = (1 - p_bar sigma (1 - (1-a)^s))^N_r per zone size,
+    averaged over the usable zones. One robot: p = 1, R_held = R.
+    """
+    dx = model.step_s
+    k = np.arange(horizon, dtype=float)
+    rates, counts = np.unique(np.asarray(zone_rates, dtype=float), return_counts=True)
+    out = np.zeros(horizon)
+    after = 0.0
+    for a_z, count in zip(rates, counts, strict=True):
+        a_z = min(float(a_z), 1.0)
+        long = np.arange(max(horizon, 8 * math.ceil(model.period_s / dx)), dtype=float)
+        crossed = -np.expm1(long * math.log1p(-a_z)) if a_z < 1 else (long > 0).astype(float)
+        survive = (1.0 - quiet * crossed) ** n_robots
+        able = (1.0 - crossed) / (1.0 - quiet * crossed)
+        weight = survive * model.theta(long * dx)
+        p_bar = float(np.sum(weight * able) / np.sum(weight)) if weight.sum() > 0 else 1.0
+        c = crossed[:horizon] if len(crossed) >= horizon else -np.expm1(k * math.log1p(-a_z))
+        out += count * (1.0 - p_bar * quiet * c) ** n_robots
+        after += count * (1.0 - p_bar * quiet * (a_z > 0)) ** n_robots
+    return out / counts.sum(), after / counts.sum()
 
 
 def dynamic_model(
@@ -578,17 +713,32 @@ def dynamic_model(
         k_grid = max(k_grid, 4096)
     if k_grid > _MAX_STEPS:
         raise ConfigError("--period", period_s, f"at most {_MAX_STEPS * pr.step_s:.3g} s")
-    f = object_learning_cdf(pr, comm, n_robots, n_objects, variant, k_grid, exponent)
     rates = zones.areas_m2[zones.usable] / arena.area_m2
-    never = comm == "global" and global_forgetting == "none"
-    if never:
-        r = np.ones(2)
+    quiet = None
+    if comm == "global" and global_forgetting == "broadcast":
+        quiet = stale_quiet(pr, n_robots, n_objects, period_s, rates)
+    if quiet is not None and variant == "consistent":
+        rate = n_robots * pr.p_s * quiet  # one robot alone broadcasts, sightings or stale
+        f = -np.expm1(np.arange(k_grid) * math.log1p(-rate))
     else:
+        f = object_learning_cdf(pr, comm, n_robots, n_objects, variant, k_grid, exponent)
+    if comm == "global" and global_forgetting == "none":
+        r, after = np.ones(2), 1.0
+    else:
+        after = 0.0
+        if quiet is not None:  # each robot tells once: jammed every time, never forgotten
+            after = float(np.mean((1.0 - quiet * (rates < 1)) ** n_robots))
         h = 1024
         while True:
-            r = forgetting_survival(pr, comm, n_robots, n_objects, rates, h, global_forgetting)
-            if r[-1] < _NEGLIGIBLE or h >= _MAX_STEPS:
+            r = forgetting_survival(
+                pr, comm, n_robots, n_objects, rates, h, global_forgetting, quiet
+            )
+            if r[-1] - after < _NEGLIGIBLE or h >= _MAX_STEPS:
                 break
             h *= 2
-        r = r[: int(np.searchsorted(-r, -_NEGLIGIBLE)) + 1]
-    return DynamicModel(pr.step_s, float(period_s), n_objects, float(n_free), f, r, never)
+        r = r[: int(np.searchsorted(-(r - after), -_NEGLIGIBLE)) + 1]
+    model = DynamicModel(pr.step_s, float(period_s), n_objects, float(n_free), f, r, after)
+    if quiet is None:
+        return model
+    held, held_after = held_forgetting(model, n_robots, quiet, rates, len(r))
+    return dataclasses.replace(model, held=held, held_after=held_after)
