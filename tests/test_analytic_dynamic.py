@@ -124,10 +124,14 @@ def test_stationary_is_the_long_run_limit(cfg):
     stat = dm.mean_counts()
     long = dm.mean_counts(40.0 * 5000)
     np.testing.assert_allclose(long, stat, rtol=1e-3)
-    # without reoccupation, Little's law by hand: N_s F(P) (mean forgetting delay) / P
+    # without reoccupation, Little's law by hand: N_s (F(P) (mean forgetting delay) + L(P)
+    # (mean time a zone learned after the move stays counted)) / P
     far = dataclasses.replace(dm, n_free=math.inf)
+    late_s = float(far.R_late.integral(len(far.late) * far.step_s))
+    assert late_s > 0
     assert far.mean_counts()[1] == pytest.approx(
-        4 * float(dm.F(40.0)) * dm.mean_forgetting_delay_s() / 40.0, rel=1e-6
+        4 * (float(dm.F(40.0)) * dm.mean_forgetting_delay_s() + float(dm.L(40.0)) * late_s) / 40,
+        rel=1e-6,
     )
     assert far.mean_counts()[0] == pytest.approx(4 * float(dm.F.integral(40.0)) / 40.0)
     # reoccupation: a move into a zone the database still holds is correct at once
@@ -172,6 +176,23 @@ def test_stale_broadcasts_jam_like_sightings(cfg):
         assert beta == pytest.approx(4 * pr.step_s / period * learned * tellings / n, rel=1e-9)
         assert sigma < q4 ** (n - 1)
     assert stale_quiet(pr, 1, 4, 50.0, rates) == 1.0
+
+
+def test_late_deliveries_by_hand(cfg):
+    """Local: after a stay of k steps the database did not know the zone while a robot did
+    with 1 - F(k) - (1-P_s)^(N_r k); the first knower to meet the database delivers it unless it
+    crossed the empty zone first. One robot: p = P_db (1-a) / (1 - (1-P_db)(1-a))."""
+    arena, pr = setup(cfg, "small")
+    dm = dynamic_model(pr, arena, "local", 1, 4, 40.0, "consistent")
+    a = float(np.mean(arena.zones.areas_m2[arena.zones.usable] / arena.area_m2))
+    p = pr.p_db * (1 - a) / (1 - (1 - pr.p_db) * (1 - a))
+    k = np.arange(len(dm.object_cdf))
+    expected = p * np.maximum(0, 1 - dm.object_cdf - (1 - pr.p_s) ** k)
+    np.testing.assert_allclose(dm.late_pi, expected, rtol=1e-12, atol=1e-15)
+    assert dm.late[0] == 0.0
+    assert np.all(dm.late <= 1.0)
+    square, pr_square = setup(cfg, "square")
+    assert dynamic_model(pr_square, square, "global", 2, 4, 50.0).late is None
 
 
 def test_held_zones_lose_the_robots_that_told(cfg):

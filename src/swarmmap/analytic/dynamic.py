@@ -46,6 +46,7 @@ from numpy.typing import NDArray
 from scipy.signal import fftconvolve
 
 from swarmmap.analytic import local
+from swarmmap.analytic.consistent import hearing_probability
 from swarmmap.analytic.model import Comm, Exponent, Variant, object_learning_cdf
 from swarmmap.errors import ConfigError
 from swarmmap.geometry import Arena, Primitives
@@ -57,6 +58,7 @@ __all__ = [
     "dynamic_model",
     "forgetting_survival",
     "held_forgetting",
+    "late_delivery",
     "relocations",
     "stale_quiet",
 ]
@@ -253,6 +255,12 @@ class DynamicModel:
         in and that was not seen since (None: the same R). Under global broadcast forgetting
         only robots that had not yet told its forgetting can still tell it (they tell entries
         with w > 1 only): see :func:`held_forgetting`.
+    late_pi, late
+        Local communication: the probability, after a stay of k steps, that the database did
+        not know the zone at the move but learns it afterwards from a robot that saw the
+        object there (times 1 - b), and the decay of that mass (delivered by then and not yet
+        forgotten): see :func:`late_delivery`. None: no late deliveries (global broadcasts
+        reach the database at once).
     """
 
     step_s: float
@@ -264,6 +272,8 @@ class DynamicModel:
     forgetting_after: float = 0.0
     held: FloatArray | None = None
     held_after: float = 0.0
+    late_pi: FloatArray | None = None
+    late: FloatArray | None = None
 
     @property
     def never_forgets(self) -> bool:
@@ -282,6 +292,16 @@ class DynamicModel:
         if self.held is None:
             return self.R
         return GridFunction(self.held, self.step_s, self.held_after)
+
+    @property
+    def R_late(self) -> GridFunction:  # noqa: N802
+        values = self.late if self.late is not None else np.zeros(1)
+        return GridFunction(values, self.step_s, 0.0)
+
+    @property
+    def L(self) -> GridFunction:  # noqa: N802 - the late-known probability after a stay
+        values = self.late_pi if self.late_pi is not None else np.zeros(1)
+        return GridFunction(values, self.step_s, float(values[-1]))
 
     @property
     def _inv_free(self) -> float:
@@ -315,12 +335,19 @@ class DynamicModel:
             return np.asarray(b, dtype=float) - np.asarray(a, dtype=float)
         return self.n_free * self.period_s / self.n_objects * (self._psi(a) - self._psi(b))
 
-    def _kernel_integral(self, held: bool = False) -> float:
+    def _kernel_integral(self, kind: int = 0) -> float:
         """J = int_0^inf R(s) theta(s) ds: a vacated zone's mean time as an incorrect one
-        (``held``: with R_held)."""
-        R = self.R_held if held else self.R
-        values = self.held if held and self.held is not None else self.forgetting
-        after = self.held_after if held and self.held is not None else self.forgetting_after
+        (``kind`` 1: with R_held, 2: with R_late)."""
+        R = (self.R, self.R_held, self.R_late)[kind]
+        values, after = (
+            (self.forgetting, self.forgetting_after),
+            (
+                (self.held, self.held_after)
+                if self.held is not None
+                else (self.forgetting, self.forgetting_after)
+            ),
+            (self.late if self.late is not None else np.zeros(1), 0.0),
+        )[kind]
         n = len(values)
         edges = np.arange(n + 1) * self.step_s
         # R is linear on each cell; theta smooth: Simpson on each cell (error ~ (dx/P)^4)
@@ -382,12 +409,16 @@ class DynamicModel:
         f_p = float(self.F(P))
         f_bar = float(self.F.integral(P)) / P
         j = self._kernel_integral()
-        j_b = self._kernel_integral(held=True) if self.held is not None else j
+        j_b = self._kernel_integral(1) if self.held is not None else j
+        j_l = self._kernel_integral(2) if self.late is not None else 0.0
+        l_p = float(self.L(P)) if self.late_pi is not None else 0.0
         if math.isinf(j) or (inv > 0 and math.isinf(j_b)):
             return n_obj * f_bar, math.inf
+        # u = (N_s/P) (F(P) J + (1 - F(P)) b J_b + (1 - b) L(P) J_L), b = u / n
         a = n_obj / P
-        denom = 1.0 - a * (1.0 - f_p) * inv * j_b
-        u = a * f_p * j / denom if denom > 0 else (self.n_free if f_p > 0 else 0.0)
+        denom = 1.0 - a * inv * ((1.0 - f_p) * j_b - l_p * j_l)
+        src = f_p * j + l_p * j_l
+        u = a * src / denom if denom > 0 else (self.n_free if f_p > 0 else 0.0)
         b = u * inv
         return n_obj * (b + (1.0 - b) * f_bar), u
 
@@ -437,6 +468,10 @@ class DynamicModel:
         # R has kinks on the step grid (finer sampling); theta alone is smooth
         kern = kernel(R, 8 if self.forgetting_after > 0 else 32)
         kern_b = kernel(self.R_held, 32) if sticky else kern
+        lazy = self.late is not None
+        kern_l = kernel(self.R_late, 32) if lazy else kern
+        l_first = np.diff(self.L.step_integral(np.arange(m + 1) * cell)) / cell
+        l_p = float(self.L(P))
         # the first stay starts at t = 0, a step boundary: whole steps (floor), not interpolated
         edges = np.arange(m + 1) * cell
         f_first = np.diff(F.step_integral(edges)) / cell
@@ -452,11 +487,15 @@ class DynamicModel:
             stop = min(start + m, n_cells)
             if start == 0:
                 add = spread(f_first[:stop], kern)
+                if lazy:
+                    add = add + spread(l_first[:stop], kern_l)
             else:
                 # known when left: learned during the stay (F), or held on arrival (b) and
                 # never seen since, which sticks when it must be re-seen to be forgotten
-                held = (1.0 - f_p) * u[start - m : stop - m] * inv
-                add = spread(np.full(stop - start, f_p), kern) + spread(held, kern_b)
+                b = u[start - m : stop - m] * inv
+                add = spread(np.full(stop - start, f_p), kern) + spread((1.0 - f_p) * b, kern_b)
+                if lazy:
+                    add = add + spread(l_p * (1.0 - b), kern_l)
             end = min(n_cells, start + len(add))
             u[start:end] += rate * add[: end - start]
             if start >= 3 * m and stop - start == m:
@@ -496,7 +535,8 @@ class DynamicModel:
     def _walk(self, phases_s: Sequence[float], until_s: float):  # type: ignore[no-untyped-def]
         """The moves in time order with the mean-field state just after each (module
         docstring): yields (time, arrival times, knowns-at-arrival, stale zones) where stale
-        zones are (move times, masses, held): a held mass decays with R_held."""
+        zones are (move times, masses, kinds): kind 0 decays with R, 1 (held on arrival)
+        with R_held, 2 (learned by the database after the move) with R_late."""
         n_moves = len(phases_s) * until_s / self.period_s
         if n_moves > _MAX_MOVES:
             raise ConfigError(
@@ -516,11 +556,11 @@ class DynamicModel:
         known = np.zeros(n_obj)
         stale_t: list[float] = []
         stale_m: list[float] = []
-        stale_k: list[bool] = []
+        stale_k: list[int] = []
         F, dx, inv = self.F, self.step_s, self._inv_free
 
-        def stale() -> tuple[FloatArray, FloatArray, NDArray[np.bool_]]:
-            return np.array(stale_t), np.array(stale_m), np.array(stale_k, dtype=bool)
+        def stale() -> tuple[FloatArray, FloatArray, NDArray[np.int64]]:
+            return np.array(stale_t), np.array(stale_m), np.array(stale_k, dtype=np.int64)
 
         yield 0.0, arrive.copy(), known.copy(), stale()
         if self.n_free <= 0:
@@ -545,16 +585,23 @@ class DynamicModel:
             if self.held is not None:
                 stale_t += [r, r]
                 stale_m += [seen, held]
-                stale_k += [False, True]
+                stale_k += [0, 1]
             else:
                 stale_t.append(r)
                 stale_m.append(seen + held)
-                stale_k.append(False)
+                stale_k.append(0)
+            if self.late_pi is not None:
+                stale_t.append(r)
+                stale_m.append(float(self.L.at_steps(np.array(before))) * (1.0 - known[j]))
+                stale_k.append(2)
             yield r, arrive.copy(), known.copy(), stale()
 
-    def _decay(self, steps: NDArray[np.int64], held: NDArray[np.bool_]) -> FloatArray:
-        """R after ``steps`` steps, R_held for the held masses."""
-        return np.where(held, self.R_held.at_steps(steps), self.R.at_steps(steps))
+    def _decay(self, steps: NDArray[np.int64], kind: NDArray[np.int64]) -> FloatArray:
+        """After ``steps`` steps: R for kind 0, R_held for 1, R_late for 2."""
+        out = np.where(kind == 1, self.R_held.at_steps(steps), self.R.at_steps(steps))
+        if self.late is not None:
+            out = np.where(kind == 2, self.R_late.at_steps(steps), out)
+        return out
 
     def series(
         self, phases_s: Sequence[float], times_s: Sequence[float] | FloatArray
@@ -686,6 +733,45 @@ def held_forgetting(
     return out / counts.sum(), after / counts.sum()
 
 
+def late_delivery(
+    primitives: Primitives,
+    n_robots: int,
+    n_objects: int,
+    object_cdf: FloatArray,
+    forgetting: FloatArray,
+    zone_rates: Sequence[float] | FloatArray,
+) -> tuple[FloatArray, FloatArray]:
+    """Local communication: the database may learn a zone after its object has left.
+
+    At the move, with probability 1 - F(k) - (1-P_s)^(N_r k) after a stay of k steps, some
+    robot saw the object (or heard it) but the database does not know the zone. Only those
+    knowers hold the zone, so nobody else can report it stale; the first of them to meet the
+    database delivers it, unless it crossed the empty zone before (then its report is stale and
+    the database never takes the zone). With k_bar = 1 + h (N_r - 1) knowers (the sighter and
+    the robots that heard it) meeting the database at P_db each and crossing at a (the mean
+    zone rate), that happens with p = (1 - d^k_bar)(1 - a) / (1 - d^k_bar (1 - a)),
+    d = 1 - P_db, by step s with 1 - d^(k_bar s). Returns L(k) = p (1 - F(k) - (1-P_s)^(N_r k))
+    and the decay R_late(s) = sum_m P(delivered in step m) R(s - m): delivered, and not yet
+    forgotten, the forgetting starting at the delivery (robots hold the zone only from then).
+    """
+    pr = primitives
+    h = hearing_probability(pr.p_s, pr.p_c, n_robots, n_objects)
+    k_bar = 1.0 + h * (n_robots - 1)
+    d_k = (1.0 - pr.p_db) ** k_bar
+    a = float(np.mean(np.minimum(np.asarray(zone_rates, dtype=float), 1.0)))
+    p = (1.0 - d_k) * (1.0 - a) / (1.0 - d_k * (1.0 - a))
+    k = np.arange(len(object_cdf), dtype=float)
+    nobody = np.exp(n_robots * k * math.log1p(-pr.p_s))
+    late_pi = p * np.maximum(0.0, 1.0 - object_cdf - nobody)
+    # delivered in step m >= 1 with (1 - d^k_bar) d^(k_bar (m-1)); forgetting starts then
+    n = len(forgetting)
+    m = np.arange(1, n, dtype=float)
+    pmf = (1.0 - d_k) * np.exp((m - 1.0) * k_bar * math.log1p(-pr.p_db))
+    late = np.zeros(n)
+    late[1:] = fftconvolve(pmf, forgetting)[: n - 1]
+    return late_pi, late
+
+
 def dynamic_model(
     primitives: Primitives,
     arena: Arena,
@@ -738,6 +824,9 @@ def dynamic_model(
             h *= 2
         r = r[: int(np.searchsorted(-(r - after), -_NEGLIGIBLE)) + 1]
     model = DynamicModel(pr.step_s, float(period_s), n_objects, float(n_free), f, r, after)
+    if comm == "local":
+        late_pi, late = late_delivery(pr, n_robots, n_objects, f, r, rates)
+        return dataclasses.replace(model, late_pi=late_pi, late=late)
     if quiet is None:
         return model
     held, held_after = held_forgetting(model, n_robots, quiet, rates, len(r))
