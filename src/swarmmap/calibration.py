@@ -72,6 +72,7 @@ __all__ = [
     "RateEstimate",
     "calibrated_config",
     "calibrated_figure",
+    "calibrated_figures",
     "calibrated_plan",
     "calibration_summary",
     "deep_merge",
@@ -184,11 +185,28 @@ class MeasurementPoint:
         }
 
 
-def measurement_points(config: Mapping[str, Any]) -> list[MeasurementPoint]:
-    """The sensor measurement runs of ``beyond.calibration``, arena by arena."""
+def calibrated_figures(config: Mapping[str, Any], backends: Iterable[str]) -> list[str]:
+    """The figures (4, 6) that get a calibrated variant: those drawing the sensor backend (the
+    reference) and the analytic or the event backend, among the ``backends`` that can run."""
+    ok = set(backends)
+    out = []
+    for fig in CALIBRATED_FIGURES:
+        drawn = ok & set(config["figures"][fig]["backends"])
+        if "sensor" in drawn and drawn & {"analytic", "event"}:
+            out.append(fig)
+    return out
+
+
+def measurement_points(
+    config: Mapping[str, Any], figures: Iterable[str] = CALIBRATED_FIGURES
+) -> list[MeasurementPoint]:
+    """The sensor measurement runs of ``beyond.calibration`` in the arenas of ``figures``."""
     cal = config["beyond"]["calibration"]
+    arenas = {a for f in figures for a in ARENAS_OF[f]}
     out = []
     for arena, comm in FIGURE_COMM.items():
+        if arena not in arenas:
+            continue
         for n in cal[f"{arena}_robots"]:
             seed = derive_seed(config["seed"], f"calibration/{comm}/{arena}/{n}")
             out.append(

@@ -70,7 +70,7 @@ rule calibration_figure:
 
 rule calibration_summary:
     input:
-        tables=[LAYOUT.table(f) for f in beyond_cal.CALIBRATED_FIGURES],
+        tables=[LAYOUT.table(f) for f in CAL_FIGURES],
         rates=cal_path("rates.yaml"),
     output:
         csv=cal_path("summary.csv"),

@@ -2,21 +2,20 @@
 from swarmmap import calibration as beyond_cal
 
 BEYOND_ROOT = LAYOUT.root
-CALIBRATE = "sensor" in BACKENDS and any(b in BACKENDS for b in ("analytic", "event"))
+CAL_FIGURES = beyond_cal.calibrated_figures(config, BACKENDS)
+CALIBRATE = bool(CAL_FIGURES)
 if not CALIBRATE:
     print(
-        "swarmmap: calibration skipped: it needs the sensor backend (pymunk installed, "
-        "'sensor' in backends) and the analytic or event backend",
+        "swarmmap: calibration (issue 6) skipped: "
+        + (
+            "it needs the sensor backend (pymunk is not installed, or sensor not in backends)"
+            if "sensor" not in BACKENDS
+            else "neither figure 4 nor 6 draws the sensor backend with the analytic or event one"
+        ),
         file=sys.stderr,
     )
-CAL_POINTS = (
-    {p.key: p for p in beyond_cal.measurement_points(config)} if CALIBRATE else {}
-)
-CAL_PLANS = (
-    {f: beyond_cal.calibrated_plan(PLANS[f]) for f in beyond_cal.CALIBRATED_FIGURES}
-    if CALIBRATE
-    else {}
-)
+CAL_POINTS = {p.key: p for p in beyond_cal.measurement_points(config, CAL_FIGURES)}
+CAL_PLANS = {f: beyond_cal.calibrated_plan(PLANS[f]) for f in CAL_FIGURES}
 
 
 def beyond_config(*parts):

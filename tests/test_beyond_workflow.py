@@ -1,0 +1,88 @@
+"""The issue-6 rules in the Snakemake DAG (dry runs, a few seconds each; marked ``workflow``)."""
+
+from __future__ import annotations
+
+import importlib.util
+import os
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+pytestmark = pytest.mark.workflow
+
+ROOT = Path(__file__).resolve().parents[1]
+HAS_PYMUNK = importlib.util.find_spec("pymunk") is not None
+
+CONFIG = """
+profile: tiny
+seed: 3
+backends: {backends}
+pipeline: {{split_replicas: []}}
+figures:
+  fig4: {{backends: [analytic, event], small_robots: [1], big_robots: [1], runs: 1}}
+  fig6: {{robots: [1, 2], runs: 1}}
+beyond:
+  calibration: {{square_robots: [1, 2], runs: 1, duration_s: 30}}
+  boundaries: {{arenas: [square], comms: [global], max_robots: 2, n_periods: 3,
+               event_robots: [2], event_n_periods: 2, event_runs: 1, event_changes: 2,
+               burn_in_periods: 1}}
+"""
+
+
+def _dry_run(tmp_path: Path, backends: str) -> subprocess.CompletedProcess:
+    (tmp_path / "config").mkdir()
+    (tmp_path / "config" / "config.yaml").write_text((ROOT / "config" / "config.yaml").read_text())
+    (tmp_path / "config" / "tiny.yaml").write_text(CONFIG.format(backends=backends))
+    cmd = [
+        sys.executable,
+        "-m",
+        "snakemake",
+        "--snakefile",
+        str(ROOT / "Snakefile"),
+        "--directory",
+        str(tmp_path),
+        "-n",
+        "--configfile",
+        str(tmp_path / "config" / "tiny.yaml"),
+    ]
+    proc = subprocess.run(
+        cmd, capture_output=True, text=True, cwd=tmp_path, env=dict(os.environ), timeout=120
+    )
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    return proc
+
+
+def _counts(text: str) -> dict[str, int]:
+    stats = text.split("Job stats:", 1)[-1].split("\n\n", 1)[0]
+    out = {}
+    for line in stats.splitlines():
+        m = re.fullmatch(r"(\w+)\s+(\d+)", line.strip())
+        if m and m.group(1) != "total":
+            out[m.group(1)] = int(m.group(2))
+    return out
+
+
+@pytest.mark.skipif(not HAS_PYMUNK, reason="the calibration needs the sensor backend")
+def test_calibration_runs_only_for_figures_that_draw_the_sensor(tmp_path):
+    proc = _dry_run(tmp_path, "[analytic, event, sensor]")
+    counts = _counts(proc.stdout)
+    # figure 4 draws no sensor here: only the square arena (figure 6) is measured, at 2 sizes
+    assert counts["calibration_measure"] == 2
+    assert counts["calibration_figure"] == 1
+    for rule in ("calibration_rates", "calibration_summary", "boundaries_table", "boundaries"):
+        assert counts[rule] == 1, rule
+    for rule in ("optimal_team_table", "optimal_team", "sensitivity"):
+        assert counts[rule] == 1, rule
+    assert "calibration (issue 6) skipped" not in proc.stderr
+
+
+def test_without_the_sensor_backend_calibration_is_skipped_in_one_line(tmp_path):
+    proc = _dry_run(tmp_path, "[analytic, event]")
+    counts = _counts(proc.stdout)
+    assert not any(rule.startswith("calibration") for rule in counts)
+    assert counts["boundaries_table"] == 1
+    lines = [line for line in proc.stderr.splitlines() if "calibration (issue 6) skipped" in line]
+    assert len(lines) == 1
