@@ -294,3 +294,14 @@ def test_deep_merge_does_not_touch_its_inputs():
     assert c["model"] == {"rates": {"p_s": 0.1, "p_r": None}, "x": 1}
     assert a["model"]["rates"]["p_s"] is None
     assert math.isfinite(c["model"]["rates"]["p_s"])
+
+
+def test_only_figures_drawing_the_sensor_are_calibrated():
+    from swarmmap.calibration import calibrated_figures
+
+    cfg = load_config(overrides=["figures.fig4.backends=[analytic,event]"])
+    assert calibrated_figures(cfg, ["analytic", "event", "sensor"]) == ["fig6"]
+    assert calibrated_figures(cfg, ["analytic", "event"]) == []
+    assert calibrated_figures(load_config(), ["sensor"]) == []
+    arenas = {p.arena for p in measurement_points(cfg, ["fig6"])}
+    assert arenas == {"square"}
