@@ -157,3 +157,17 @@ def test_run_configs_hold_only_what_changes_a_run(smoke):
     assert sweeps.run_config(smoke, "analytic")["event"] == smoke["event"]
     changed = load_config(ROOT / "config" / "smoke.yaml", ["figures.fig4.runs=5"])
     assert sweeps.run_config(changed, "event") == event
+
+
+def test_without_pymunk_the_sensor_backend_is_skipped_in_one_line(monkeypatch):
+    real = sweeps.importlib.util.find_spec
+    monkeypatch.setattr(
+        sweeps.importlib.util,
+        "find_spec",
+        lambda name, *a: None if name == "pymunk" else real(name, *a),
+    )
+    ok, skipped = sweeps.available_backends(["analytic", "event", "sensor"])
+    assert ok == ["analytic", "event"]
+    assert skipped == [
+        "swarmmap: backend sensor skipped: pymunk is not installed (pip install 'swarmmap[sensor]')"
+    ]
