@@ -20,6 +20,7 @@ scenarios = st.fixed_dictionaries(
         "ideal": st.booleans(),
         "plain": st.booleans(),
         "forgetting": st.sampled_from(["broadcast", "none"]),
+        "granularity": st.sampled_from(["zone", "spot"]),
         "seed": st.integers(0, 2**32),
     }
 )
@@ -33,6 +34,7 @@ def test_invariants(p):
     overrides = (
         f"event.plain={str(p['plain']).lower()}",
         f"event.global_forgetting={p['forgetting']}",
+        f"event.forgetting={p['granularity']}",
         "run.static_cap_s=150",
     )
     if p["arena"] == "small" and not p["ideal"]:
@@ -68,7 +70,8 @@ def test_invariants(p):
     ev = out.events
     assert sorted(ev) == sorted(EVENT_TYPES)
     assert all(v >= 0 for v in ev.values())
-    assert ev["forgetting"] <= ev["crossing"]
+    if not (p["ideal"] and p["granularity"] == "spot"):  # (ideal spot passes are no crossings)
+        assert ev["forgetting"] <= ev["crossing"]
     if not p["ideal"]:
         assert ev["sighting"] <= ev["crossing"]
     assert ev["broadcast"] >= ev["sighting"]

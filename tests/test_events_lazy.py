@@ -29,6 +29,17 @@ SCENARIOS = {
         ("model.p_s_scale=1.5",),
     ),
 }
+SPOT = ("event.forgetting=spot",)
+# Spot forgetting (event.forgetting=spot): the lazily drawn process is the spot passes of
+# empty known zones; scheduled spot passes under global broadcast forgetting; the plain
+# ideal version gives spot passes clocks of their own.
+SCENARIOS.update(
+    {
+        f"{name} spot": (s, (*overrides, *SPOT))
+        for name, (s, overrides) in list(SCENARIOS.items())
+        if name != "global big"
+    }
+)
 
 COUNTS = ("crossing", "sighting", "forgetting", "hearing", "broadcast_lost", "broadcast")
 

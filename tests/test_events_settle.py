@@ -4,7 +4,9 @@ Robot r crosses zone z in each step with probability p, independently. Settling 
 base+1..acc must give "no crossing" with probability (1 - p)^L (L = acc - base), and otherwise a
 last crossing acc - j steps with P(j) = p (1 - p)^j / (1 - (1 - p)^L), j = 0..L-1. Both the
 scalar and the vectorised draws are tested, by the randomised probability integral transform
-(the law is discrete) and a KS test, p-value above 0.01.
+(the law is discrete) and a KS test, p-value above 0.01. Under ``event.forgetting=spot`` the
+lazily drawn process of a free zone is its spot passes, at the zone's sighting rate, with the
+same law.
 """
 
 from __future__ import annotations
@@ -39,6 +41,17 @@ def _check(back, p_back, n_crossed, p_trials):
     assert stats.kstest(_pit(back, p_back, rng), "uniform").pvalue > 0.01
 
 
+MODES = ["zone", "spot"]
+
+
+def _sim(mode, **kw):
+    sim = simulation((f"event.forgetting={mode}",), **kw)
+    free = [z for z in range(sim.n_zones) if sim.obj_at[z] < 0]
+    want = sim.rates.sight if mode == "spot" else sim.rates.cross
+    assert [sim._lazy_p[z] for z in free] == [float(want[z]) for z in free]
+    return sim
+
+
 def _force_rate(sim, p):
     """Give every zone the lazy crossing probability p (an off-by-one shows at large p)."""
     if p is not None:
@@ -47,9 +60,10 @@ def _force_rate(sim, p):
         sim._inv_list = [inverse_rate(p)] * sim.n_zones
 
 
+@pytest.mark.parametrize("mode", MODES)
 @pytest.mark.parametrize("p", [None, 0.3])
-def test_scalar_settle_draws_the_last_crossing(p):
-    sim = simulation(n=1, seed=2)
+def test_scalar_settle_draws_the_last_crossing(p, mode):
+    sim = _sim(mode, n=1, seed=2)
     _force_rate(sim, p)
     z = free_zone(sim)
     mem = sim.workers[0]
@@ -68,9 +82,10 @@ def test_scalar_settle_draws_the_last_crossing(p):
     _check(np.array(back), pz, crossed, np.full(n, pz))
 
 
+@pytest.mark.parametrize("mode", MODES)
 @pytest.mark.parametrize("p", [None, 0.3])
-def test_vectorised_settle_draws_the_last_crossing(p):
-    sim = simulation(n=1, arena="big", seed=3)
+def test_vectorised_settle_draws_the_last_crossing(p, mode):
+    sim = _sim(mode, n=1, arena="big", seed=3)
     _force_rate(sim, p)
     mem = sim.workers[0]
     zones = [z for z in range(sim.n_zones) if sim.obj_at[z] < 0]
@@ -90,10 +105,11 @@ def test_vectorised_settle_draws_the_last_crossing(p):
     _check(np.concatenate(backs), np.concatenate(ps), crossed, np.tile(p_zone, n))
 
 
+@pytest.mark.parametrize("mode", MODES)
 @pytest.mark.parametrize("p", [None, 0.3])
-def test_zone_settle_draws_the_last_crossing(p):
+def test_zone_settle_draws_the_last_crossing(p, mode):
     """The column version, used when an object moves: every robot's entry of one zone."""
-    sim = simulation(n=8, seed=4)
+    sim = _sim(mode, n=8, seed=4)
     _force_rate(sim, p)
     z = free_zone(sim)
     pz = sim._lazy_p[z]

@@ -185,6 +185,19 @@ properties:
           zone's area over A, which sums to 1); e.g. measured by the sensor backend. The chance
           of seeing a crossed zone's object, P_s * A / (crossings_per_step * S_zone), keeps
           the sighting rate at P_s.
+      forgetting:
+        type: string
+        enum: [zone, spot]
+        default: zone
+        description: >
+          Where rule 2 fires (section 2.3, "if the robot crosses a location given by theta, rho
+          such that w > 0 but does not detect an object, then w = 1"). zone: the location is
+          the zone, so any crossing of a zone with w > 0 without a sighting forgets it, an
+          occupied zone crossed beside its patch included (the literal reading). spot: the
+          location is the patch-sized spot at the zone's centre, where its object would lie;
+          rule 2 fires when a robot passes over the empty spot of a zone with w > 0, at the
+          rate it would see an object there, and a crossing that misses the patch of an
+          occupied zone never forgets (docs/event-backend.md, "Forgetting granularity").
       plain:
         type: boolean
         default: false

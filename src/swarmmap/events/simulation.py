@@ -21,6 +21,12 @@ independent process: per robot and object (sightings), per pair of robots, per r
 rule 2, which matters only when someone reads the entry, so they are drawn lazily when it is
 read (docs/event-backend.md explains why the distribution of every output is unchanged).
 ``event.plain`` schedules every crossing instead: the slow reference the tests compare with.
+
+``event.forgetting`` chooses where rule 2 fires (section 2.3, "crosses a location given by
+theta, rho"): ``zone``, on every crossing without detection of a zone with w > 0 (an occupied
+zone included, when the crossing missed its patch); ``spot``, only when the robot passes over
+the patch-sized spot at the centre of an empty zone with w > 0, at the zone's sighting rate.
+The lazy scheme is exact in both (the lazily drawn process is then the spot passes).
 """
 
 from __future__ import annotations
@@ -112,6 +118,7 @@ class Simulation:
         self.ideal = bool(scenario.ideal)
         self.local = scenario.comm == "local"
         self.forget_broadcast = not self.local and opts["global_forgetting"] == "broadcast"
+        self.spot = opts["forgetting"] == "spot"
         prim = scenario.primitives
         self.step_s = prim.step_s
         self.p_c = prim.p_c
@@ -173,6 +180,12 @@ class Simulation:
         self._span, self._x = np.zeros(nz), np.zeros(nz)
         self._crossed = np.zeros(nz, dtype=bool)
         self._free = ~self._objmask
+        # Spot forgetting: steps known to hold no spot pass of a free zone, each a crossing
+        # with the zone's miss rate (cross - sight) / (1 - sight); flushed as occupied-kind
+        # trials of the zone's ring, whose rate that is, whatever the zone's kind.
+        self._mtrials_l = [0] * nz
+        self._mtrials_a = np.zeros(nz)
+        self._tick_last = [0] * (n * nz)  # scheduled spot passes: the last step accounted
         self._ones_b = [[0] * rates.n_rings for _ in range(2)]
         self._trials_b = [[0] * rates.n_rings for _ in range(2)]
         # Explicitly scheduled crossings (global communication, broadcast forgetting).
@@ -209,7 +222,10 @@ class Simulation:
 
     def _set_lazy_rate(self, z: int) -> None:
         occupied = self.obj_at[z] >= 0
-        p = float(self.rates.miss[z] if occupied else self.rates.cross[z])
+        if occupied:
+            p = float(self.rates.miss[z])
+        else:  # spot: the lazily drawn process of a free zone is its spot passes
+            p = float(self.rates.sight[z] if self.spot else self.rates.cross[z])
         self._lazy_p[z] = p
         inv = inverse_rate(p)
         self._inv[z] = inv
@@ -220,8 +236,9 @@ class Simulation:
         j = self._ring[z]
         self._ones_b[kind][j] += self._ones_l[z] + int(self._ones_a[z])
         self._trials_b[kind][j] += self._trials_l[z] + int(self._trials_a[z] - self._ones_a[z])
-        self._ones_l[z] = self._trials_l[z] = 0
-        self._ones_a[z] = self._trials_a[z] = 0.0
+        self._trials_b[1][j] += self._mtrials_l[z] + int(self._mtrials_a[z])
+        self._ones_l[z] = self._trials_l[z] = self._mtrials_l[z] = 0
+        self._ones_a[z] = self._trials_a[z] = self._mtrials_a[z] = 0.0
 
     def _timer(self, t: float, callback, value) -> None:  # type: ignore[no-untyped-def]
         Timeout(self.env, t - self.env._now, value).callbacks.append(callback)
@@ -243,6 +260,9 @@ class Simulation:
         if span <= 0:
             return
         row[z] = acc
+        if self.spot:
+            self._settle_spot(r, z, acc, span)
+            return
         mem = self.workers[r]
         w = mem.w[z]
         if w == 0.0 or (self.ideal and self.obj_at[z] >= 0):
@@ -257,8 +277,42 @@ class Simulation:
             self._ones_l[z] += 1
             self._trials_l[z] += span - 1 - back
 
+    def _settle_spot(self, r: int, z: int, acc: int, span: int) -> None:
+        """:meth:`settle` under spot forgetting: the lazy process of a free zone with w > 0 is
+        its spot passes (rate ``sight``); an occupied zone, or w = 0, has no effect.
+
+        Normal mode: a spot pass is a crossing; the steps before the last one are crossings
+        with the zone's rate, the ``back`` steps after it hold no spot pass and are crossings
+        with the miss rate. Ideal mode: spot passes are independent of crossings (as the ideal
+        sightings are), so every step is a crossing trial with the zone's rate.
+        """
+        mem = self.workers[r]
+        w = mem.w[z]
+        if w == 0.0 or self.obj_at[z] >= 0:
+            self._trials_l[z] += span
+            return
+        x = self._exp() * self._inv_list[z]
+        if x < span:
+            back = int(x)
+            if w != STALE:
+                self.n_forgetting += 1
+            mem.forget(z, float(acc - back))
+            if self.ideal:
+                self._trials_l[z] += span
+            else:
+                self._ones_l[z] += 1
+                self._trials_l[z] += span - 1 - back
+                self._mtrials_l[z] += back
+        elif self.ideal:
+            self._trials_l[z] += span
+        else:
+            self._mtrials_l[z] += span
+
     def settle_all(self, r: int, acc: int) -> None:
         """:meth:`settle` for every lazy zone of robot r at once (vectorised, same law)."""
+        if self.spot:
+            self._settle_all_spot(r, acc)
+            return
         base = self._base_rows[r]
         span, x, crossed = self._span, self._x, self._crossed
         np.subtract(acc, base, out=span)
@@ -274,12 +328,39 @@ class Simulation:
             self.n_forgetting += self.workers[r].forget_where(hit, x)
         np.maximum(base, acc, out=base)  # (a scheduled zone keeps NEVER)
 
+    def _settle_all_spot(self, r: int, acc: int) -> None:
+        """:meth:`_settle_spot` for every lazy zone of robot r at once (vectorised, same law)."""
+        base = self._base_rows[r]
+        span, x = self._span, self._x
+        np.subtract(acc, base, out=span)
+        np.multiply(self._exp_rows(), self._inv, out=x)
+        open_ = span > 0  # (a scheduled zone keeps NEVER: span < 0)
+        effect = open_ & self._free & (self._w[r] > 0.0)
+        rest = open_ & ~effect
+        np.add(self._trials_a, span, out=self._trials_a, where=rest)
+        if np.count_nonzero(effect):
+            crossed = effect & (x < span)
+            np.floor(x, out=x)  # steps back from acc to the last spot pass
+            if self.ideal:
+                np.add(self._trials_a, span, out=self._trials_a, where=effect)
+            else:
+                np.add(self._mtrials_a, span, out=self._mtrials_a, where=effect & ~crossed)
+                np.add(self._mtrials_a, x, out=self._mtrials_a, where=crossed)
+                np.add(self._trials_a, span - x, out=self._trials_a, where=crossed)
+                np.add(self._ones_a, crossed, out=self._ones_a)
+            if np.count_nonzero(crossed):
+                self.n_forgetting += self.workers[r].forget_where(crossed, acc - x)
+        np.maximum(base, acc, out=base)
+
     def settle_zone(self, z: int, acc: int) -> None:
         """:meth:`settle` for every robot's entry of zone z at once (vectorised, same law)."""
         base = self._base[:, z]
         span = acc - base
         open_ = span > 0
         if not np.count_nonzero(open_):
+            return
+        if self.spot:
+            self._settle_zone_spot(z, acc, base, span, open_)
             return
         w = self._w[:, z]
         no_effect = self.ideal and self.obj_at[z] >= 0  # never forgets an occupied zone
@@ -298,12 +379,45 @@ class Simulation:
                 self._trials_l[z] += int((span[crossed] - 1 - back).sum())
         np.maximum(base, acc, out=base)  # (a scheduled entry keeps NEVER)
 
+    def _settle_zone_spot(self, z, acc, base, span, open_) -> None:  # type: ignore[no-untyped-def]
+        """:meth:`_settle_spot` for every robot's entry of zone z at once (same law)."""
+        w = self._w[:, z]
+        effect = open_ & (w > 0.0) if self.obj_at[z] < 0 else np.zeros_like(open_)
+        self._trials_l[z] += int(span[open_ & ~effect].sum())
+        if np.count_nonzero(effect):
+            x = self._exp_cols() * self._inv_list[z]
+            crossed = effect & (x < span)
+            back = np.floor(x[crossed])
+            if self.ideal:
+                self._trials_l[z] += int(span[effect].sum())
+            else:
+                self._ones_l[z] += int(np.count_nonzero(crossed))
+                self._trials_l[z] += int((span[crossed] - 1 - back).sum())
+                self._mtrials_l[z] += int(back.sum()) + int(span[effect & ~crossed].sum())
+            if np.count_nonzero(crossed):
+                self.n_forgetting += int(np.count_nonzero(w[crossed] != STALE))
+                self._w[crossed, z] = STALE
+                self._tau[crossed, z] = acc - back
+        np.maximum(base, acc, out=base)
+
+    def _spot_gap(self, idx: int, z: int, last: int) -> None:
+        """Scheduled spot passes: account robot-steps ``_tick_last + 1 .. last`` of zone z,
+        which held none (normal mode: crossings with the miss rate; ideal: the zone's rate)."""
+        gap = last - self._tick_last[idx]
+        self._tick_last[idx] = last
+        if self.ideal:
+            self._trials_l[z] += gap
+        else:
+            self._mtrials_l[z] += gap
+
     def _update_active(self, r: int, z: int, step: int, phase: float) -> None:
         """Global communication with broadcast forgetting: schedule the crossings of a zone
         whose forgetting would be broadcast (w > 1, and not an occupied zone in the ideal
         mode), and draw the others lazily."""
         idx = r * self.n_zones + z
-        want = self.workers[r].w[z] > STALE and not (self.ideal and self.obj_at[z] >= 0)
+        occupied = self.obj_at[z] >= 0
+        never = occupied if self.spot else self.ideal and occupied  # rule 2 cannot fire
+        want = self.workers[r].w[z] > STALE and not never
         if want == self._active[idx]:
             return
         acc = accounted(step, phase)
@@ -311,8 +425,11 @@ class Simulation:
             self.settle(r, z, acc)
             self._active[idx] = True
             self._base_rows[r][z] = NEVER
+            self._tick_last[idx] = acc
             self._schedule_crossing(r, z, acc + 1)
         else:
+            if self.spot:
+                self._spot_gap(idx, z, acc)
             self._active[idx] = False
             self._cgen[idx] += 1
             self._base_rows[r][z] = acc
@@ -421,11 +538,18 @@ class Simulation:
         broadcast forgetting): rule 2, and a broadcast (z, 1, step). Returns whether the zone's
         crossings stay scheduled."""
         mem = self.workers[r]
-        if not self.ideal and self.obj_at[z] >= 0 and mem.tau[z] == step:
+        if self.spot:  # a spot pass of a free zone (occupied ones are never scheduled)
+            idx = r * self.n_zones + z
+            self._spot_gap(idx, z, step - (0 if self.ideal else 1))
+            self._tick_last[idx] = step
+            if not self.ideal:  # (ideal: a spot pass is not a zone crossing)
+                self.n_cross_ring[self._ring[z]] += 1
+        elif not self.ideal and self.obj_at[z] >= 0 and mem.tau[z] == step:
             # r saw the zone's object this step (phase 1/8, the only way tau == step before
             # phase 3/8): a step holds one crossing of a zone, and that one was the sighting.
             return True
-        self.n_cross_ring[self._ring[z]] += 1
+        else:
+            self.n_cross_ring[self._ring[z]] += 1
         self.n_forgetting += 1
         mem.forget(z, float(step))
         self._broadcast(r, z, STALE, float(step), step)
@@ -438,17 +562,35 @@ class Simulation:
         never sees, and never forgets an occupied zone."""
         self.n_cross_ring[self._ring[z]] += 1
         occupied = self.obj_at[z] >= 0
+        if self.spot:
+            # Ideal: crossings neither see nor forget (spot passes have their own clocks).
+            if not self.ideal and self._u_sense() < self._see[z]:  # over the spot
+                if occupied:
+                    self.sight(r, z, step)
+                else:
+                    self._forget_plain(r, z, step)
+            return
         if occupied and not self.ideal and self._u_sense() < self._see[z]:
             self.sight(r, z, step)
         elif not (occupied and self.ideal):
-            mem = self.workers[r]
-            w = mem.w[z]
-            if w > 0.0:
-                if w != STALE:
-                    self.n_forgetting += 1
-                mem.forget(z, float(step))
-                if self.forget_broadcast and w > STALE:
-                    self._broadcast(r, z, STALE, float(step), step)
+            self._forget_plain(r, z, step)
+
+    def _forget_plain(self, r: int, z: int, step: int) -> None:
+        """Rule 2 for robot r's entry of zone z, if w > 0 (``event.plain``)."""
+        mem = self.workers[r]
+        w = mem.w[z]
+        if w > 0.0:
+            if w != STALE:
+                self.n_forgetting += 1
+            mem.forget(z, float(step))
+            if self.forget_broadcast and w > STALE:
+                self._broadcast(r, z, STALE, float(step), step)
+
+    def spot_pass(self, r: int, z: int, step: int) -> None:
+        """Robot r passes over the spot of zone z (``event.plain``, ideal mode, spot
+        forgetting; its own clock at rate P_s): rule 2 if the zone is empty."""
+        if self.obj_at[z] < 0:
+            self._forget_plain(r, z, step)
 
     def visit_database(self, r: int, step: int) -> None:
         """Robot r meets the database: it merges r's matrices with rule 3 entry by entry, and
@@ -560,6 +702,12 @@ class Simulation:
         g = self._geo("motion", float(self.rates.cross[z]))()
         Timeout(self.env, g, ev._value).callbacks.append(self._on_crossing_plain)
 
+    def _on_spot_plain(self, ev: Timeout) -> None:
+        r, z = ev._value
+        self.spot_pass(r, z, int(self.env._now))
+        g = self._geo("sensing", self._sight_p[z])()
+        Timeout(self.env, g, ev._value).callbacks.append(self._on_spot_plain)
+
     def _on_radio(self, ev: Timeout) -> None:
         self.resolve_radio(ev._value)
 
@@ -599,6 +747,11 @@ class Simulation:
                 for z in range(nz):
                     g = self._geo("motion", float(self.rates.cross[z]))()
                     self._timer(g + SIGHTING, self._on_crossing_plain, (r, z))
+            if self.spot and self.ideal:
+                for r in range(n):
+                    for z in range(nz):
+                        g = self._geo("sensing", self._sight_p[z])()
+                        self._timer(g + CROSSING, self._on_spot_plain, (r, z))
         if self.ideal or not self.plain:
             for r in range(n):
                 for i, z in enumerate(self.objects.zones):
@@ -632,6 +785,11 @@ class Simulation:
         if not self.plain:
             for r in range(self.n_robots):
                 self.settle_all(r, self.steps)
+            if self.spot:
+                nz = self.n_zones
+                for idx, active in enumerate(self._active):
+                    if active:
+                        self._spot_gap(idx, idx % nz, self.steps)
         for z in range(self.n_zones):
             self._flush_zone(z)
         rates = self.rates
