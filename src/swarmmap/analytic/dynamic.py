@@ -455,21 +455,24 @@ class DynamicModel:
             span = min(n_cells, math.ceil(len(self.forgetting) * dx / cell) + 2)
 
         def kernel(decay: GridFunction, k_sub: int) -> FloatArray:
-            # lag l: s = (l + x - y) cell, x and y uniform in a cell, on a k x k grid
-            sub = (np.arange(k_sub) + 0.5) / k_sub
-            out = np.zeros(span)
-            for xi in sub:  # one row of the grid at a time keeps the memory at k * span
-                lag = np.arange(span)[:, None] + xi - sub[None, :]
-                s_lag = np.maximum(lag * cell, 0.0)
-                g = decay(s_lag) * self.theta(s_lag)
-                out += np.where(lag >= 0, g, 0.0).mean(axis=1)
-            return out / k_sub
+            # lag l: s = (l + z) cell, z = x - y of two uniforms in a cell, density 1 - |z|:
+            # K at k_sub points per cell, weighted by the triangle (trapezoid rule)
+            fine = np.arange(span * k_sub + k_sub + 1) * (cell / k_sub)
+            values = decay(fine) * self.theta(fine)
+            z = np.arange(-k_sub, k_sub + 1) / k_sub
+            tri = (1.0 - np.abs(z)) / k_sub
+            full = np.convolve(values, tri[::-1])  # full[i + k_sub] = sum_j tri_j K(i + j)
+            idx = np.arange(span) * k_sub
+            out = full[idx + k_sub]
+            # lag 0: only z >= 0 (a time after the move within the same cell)
+            out[0] = float(np.sum(tri[k_sub:] * values[: k_sub + 1]))
+            return out
 
         # R has kinks on the step grid (finer sampling); theta alone is smooth
-        kern = kernel(R, 8 if self.forgetting_after > 0 else 32)
-        kern_b = kernel(self.R_held, 32) if sticky else kern
+        kern = kernel(R, 64)
+        kern_b = kernel(self.R_held, 64) if sticky else kern
         lazy = self.late is not None
-        kern_l = kernel(self.R_late, 32) if lazy else kern
+        kern_l = kernel(self.R_late, 64) if lazy else kern
         l_first = np.diff(self.L.step_integral(np.arange(m + 1) * cell)) / cell
         l_p = float(self.L(P))
         # the first stay starts at t = 0, a step boundary: whole steps (floor), not interpolated
