@@ -156,7 +156,7 @@ def test_each_value_runs(value, tmp_path):
     assert result["learning_time_s"] is not None
 
 
-@pytest.mark.parametrize("section", ["event"])
+@pytest.mark.parametrize("section", ["event", "sensor"])
 def test_bad_value_is_one_line(section, tmp_path, capsys):
     with pytest.raises(ConfigError) as info:
         load_config(overrides=[f"{section}.forgetting=patch"])

@@ -442,6 +442,18 @@ properties:
           event.global_forgetting: broadcast, a worker whose rule 2 turns an entry with w > 1
           to 1 broadcasts (zone, 1, t), heard (rule 3) and jammed like a sighting; none, only
           sightings are broadcast and the database never forgets.
+      forgetting:
+        type: string
+        enum: [zone, spot]
+        default: zone
+        description: >
+          Where rule 2 fires (section 2.3, "crosses a location given by theta, rho ... but does
+          not detect an object"), as event.forgetting. zone: a worker leaving its estimated
+          zone without its ground sensor having read a patch in that visit forgets it (the
+          literal reading). spot: a worker forgets a zone when its estimated position passes
+          over the patch-sized spot at the zone's centre, where the object would lie, and the
+          ground sensor read bare floor throughout the pass and the zone visit so far
+          (docs/sensor-backend.md, "Forgetting granularity").
   # <<pipeline sections: issue 5/6 insert `figures:`, `comparison:`, `calibration:`... here>>
   beyond:
     type: object

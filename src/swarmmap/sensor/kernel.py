@@ -15,7 +15,9 @@ State layout (rows are workers):
 - ``fs`` floats: estimated x, y; remaining turn angle; turn direction; commanded left and
   right wheel speeds; last compass reading; time spent below the escape speed (``FS_*``).
 - ``ist`` integers: estimated zone; patch seen in this (estimated) zone visit; last ground
-  reading; true zone; at-wall flag; patch passed over in this true zone visit (``IS_*``).
+  reading; true zone; at-wall flag; patch passed over in this true zone visit; zone whose
+  spot the estimated position is passing over (-1: none) and patch seen in that pass or the
+  zone visit before it (``sensor.forgetting: spot``) (``IS_*``).
 - ``pair[i, j]``: workers i and j are in a meeting; ``dbc[i]``: worker i is meeting the
   database; ``onp[i, o]``: worker i's centre is over patch o (true, for the rates).
 - ``cnt[i, z]``: worker i's crossings of zone z (the exploration module's counts).
@@ -63,13 +65,14 @@ from swarmmap.sensor.params import (
     PI_DB,
     PI_DB_RESET,
     PI_EXPLORE,
+    PI_FORGET_SPOT,
     PI_KPS,
     PI_RINGS,
     PI_SECTORS,
     PI_SQUARE,
     PI_WALL_RESET,
 )
-from swarmmap.sensor.sensors import compass, ground, ir_readings, wrap
+from swarmmap.sensor.sensors import compass, ground, ir_readings, on_spot, wrap
 from swarmmap.sensor.world import HIT_DB, HIT_NONE
 
 __all__ = [
@@ -86,12 +89,14 @@ __all__ = [
 FS_EX, FS_EY, FS_TURN, FS_TDIR, FS_VL, FS_VR, FS_PSI, FS_SLOW = range(8)
 N_FS = 8
 # ist columns
-IS_EZONE, IS_VISIT, IS_GROUND, IS_TZONE, IS_WALL, IS_TVISIT = range(6)
-N_IS = 6
+IS_EZONE, IS_VISIT, IS_GROUND, IS_TZONE, IS_WALL, IS_TVISIT, IS_SPOT, IS_SPOTSEEN = range(8)
+N_IS = 8
 
 # Event types handed to Python: (type, a, b).
 EV_SIGHT = 1  # worker a's ground sensor finds a patch; b = its estimated zone
-EV_EXIT = 2  # worker a left estimated zone b without detecting a patch in it (rule 2)
+EV_EXIT = 2  # rule 2 for worker a's zone b: it left estimated zone b without detecting a
+# patch in it (sensor.forgetting: zone), or its estimated position left the spot of zone b
+# with no patch read in that pass or the zone visit (spot)
 EV_DB = 3  # worker a starts a meeting with the database robot
 EV_PAIR = 4  # workers a < b start a meeting
 
@@ -203,6 +208,7 @@ def cycle(  # the fused kernel takes every array it touches; see the module docs
     db = pi[PI_DB]
     kps = pi[PI_KPS]
     explore = pi[PI_EXPLORE]
+    spot = pi[PI_FORGET_SPOT]
     release2 = pf[PF_RELEASE] ** 2
     wall = pf[PF_WALL]
     n_ir = angles.shape[0]
@@ -362,7 +368,7 @@ def cycle(  # the fused kernel takes every array it touches; see the module docs
             old = ist[i, IS_EZONE]
             if old >= 0:
                 stats[ST_EST_CROSS] += 1.0
-                if not ist[i, IS_VISIT]:
+                if not spot and not ist[i, IS_VISIT]:
                     events[n_ev, 0] = EV_EXIT
                     events[n_ev, 1] = i
                     events[n_ev, 2] = old
@@ -394,6 +400,26 @@ def cycle(  # the fused kernel takes every array it touches; see the module docs
             else:
                 stats[ST_SIGHT_WRONG_ZONE] += 1.0
         ist[i, IS_GROUND] = g
+
+        # Spot forgetting: a pass of the estimated position over the patch-sized spot at the
+        # estimated zone's centre ends (leaving the spot, or its zone) with no patch read.
+        if spot:
+            inside = on_spot(ex, ey, zcent[ez, 0], zcent[ez, 1], square, half_patch)
+            s = ist[i, IS_SPOT]
+            if s >= 0 and (s != ez or not inside):
+                if not ist[i, IS_SPOTSEEN]:
+                    events[n_ev, 0] = EV_EXIT
+                    events[n_ev, 1] = i
+                    events[n_ev, 2] = s
+                    n_ev += 1
+                ist[i, IS_SPOT] = -1
+                s = -1
+            if inside:
+                if s < 0:
+                    ist[i, IS_SPOT] = ez
+                    ist[i, IS_SPOTSEEN] = ist[i, IS_VISIT]
+                elif g:
+                    ist[i, IS_SPOTSEEN] = 1
 
         # Controller: a turn on the spot in progress, else obstacle avoidance.
         if fs[i, FS_TURN] > 0.0:
@@ -442,6 +468,7 @@ def new_state(n: int, n_zones: int, n_obj: int) -> dict[str, np.ndarray]:
     ist = np.zeros((n, N_IS), dtype=np.int64)
     ist[:, IS_EZONE] = -1
     ist[:, IS_TZONE] = -1
+    ist[:, IS_SPOT] = -1
     return {
         "fs": np.zeros((n, N_FS)),
         "ist": ist,

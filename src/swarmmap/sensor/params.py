@@ -63,6 +63,7 @@ class SensorParams:
     exploration_turn: Literal["side", "aim"]
     turn_speed: float
     global_forgetting: Literal["none", "broadcast"]
+    forgetting: Literal["zone", "spot"]
     # from the scenario's constants (section 3.1)
     robot_radius_m: float
     top_speed_m_s: float
@@ -135,6 +136,7 @@ def params_for(scenario: Scenario) -> SensorParams:
         exploration_turn=o["exploration"]["turn"],
         turn_speed=float(o["exploration"]["turn_speed"]),
         global_forgetting=o["global_forgetting"],
+        forgetting=o["forgetting"],
         robot_radius_m=robot_radius,
         top_speed_m_s=c.robot_speed_m_s,
         radio_range_m=c.radio_range_m,
@@ -180,7 +182,8 @@ PI_KPS = 4  # 1: positioning system instead of odometry
 PI_WALL_RESET = 5  # 0 none, 1 full, 2 radial
 PI_EXPLORE = 6  # 0 off, 1 side, 2 aim
 PI_DB_RESET = 7  # 1: odometry reset on meeting the database
-N_PI = 8
+PI_FORGET_SPOT = 8  # 1: rule 2 on a pass over a zone's empty spot (sensor.forgetting: spot)
+N_PI = 9
 
 _WALL_RESET = {"none": 0, "full": 1, "radial": 2}
 
@@ -226,4 +229,5 @@ def pack(
     pi[PI_WALL_RESET] = _WALL_RESET[p.wall_reset]
     pi[PI_EXPLORE] = 0 if not p.exploration else (1 if p.exploration_turn == "side" else 2)
     pi[PI_DB_RESET] = int(p.database_reset)
+    pi[PI_FORGET_SPOT] = int(p.forgetting == "spot")
     return pf, pi

@@ -36,6 +36,7 @@ __all__ = [
     "compass",
     "ground",
     "ir_readings",
+    "on_spot",
     "ray_circle",
     "ray_wall",
     "wrap",
@@ -185,6 +186,17 @@ def ground(x: float, y: float, patch_xy, n_obj: int, square: int, half: float) -
         elif dx * dx + dy * dy <= h2:
             return o
     return -1
+
+
+@numba.njit(cache=True)
+def on_spot(x: float, y: float, cx: float, cy: float, square: int, half: float) -> bool:
+    """Whether (x, y) lies on the patch-sized spot centred at (cx, cy): the numba twin of
+    :meth:`swarmmap.geometry.Arena.on_patch` (``half``: radius, or half side if square)."""
+    dx = x - cx
+    dy = y - cy
+    if square:
+        return abs(dx) <= half and abs(dy) <= half
+    return math.hypot(dx, dy) <= half
 
 
 @numba.njit(cache=True)
