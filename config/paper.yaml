@@ -7,10 +7,11 @@ seed: 20260101
 backends: [analytic, event, sensor]
 
 figures:
-  # 5000 P of sensor-level simulation per point would take days here; the sensor backend's
-  # runs are capped at this many seconds (the captions say so). Every other backend runs the
-  # paper's full lengths.
-  sensor_duration_s: 20000
+  # 5000 P of sensor-level simulation per point would take about 28 CPU-hours here (figure 5
+  # alone, measured rates; docs/pipeline.md); the sensor backend's runs are capped at this many
+  # seconds (the captions say so): 24 periods at P = 420 s, 1250 at P = 8 s. Every other
+  # backend runs the paper's full lengths.
+  sensor_duration_s: 10000
   fig4:                       # 4.1: 10 runs of 1000 s per point
     small_robots: [1, 2, 3, 4, 5, 6, 7, 8, 9, 10]
     big_robots: [1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15]

@@ -164,3 +164,12 @@ def test_tables_are_byte_identical_when_rebuilt(built, smoke, tmp_path):
     for name in tables:
         assert Path(again[name][0]).read_bytes() == Path(tables[name][0]).read_bytes()
         assert Path(again[name][1]).read_bytes() == Path(tables[name][1]).read_bytes()
+
+
+def test_cells_are_plain_numbers_whatever_their_type(tmp_path):
+    from swarmmap.tables import write_table
+
+    path = tmp_path / "t.csv"
+    rows = [{"a": np.float64(0.1), "b": np.int64(3), "c": np.bool_(True), "d": float("nan")}]
+    write_table(path, ("a", "b", "c", "d"), rows)
+    assert path.read_text().splitlines()[1] == "0.1,3,true,"

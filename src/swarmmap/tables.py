@@ -244,14 +244,16 @@ def figure_tables(
 
 
 def _text(value: Any) -> str:
+    """One cell: shortest exact text of a number (numpy scalars too), empty for None/NaN."""
     if value is None:
         return ""
-    if isinstance(value, bool):
-        return str(value).lower()
-    if isinstance(value, float):
-        if not math.isfinite(value):
-            return ""
-        return repr(value)
+    if isinstance(value, bool | np.bool_):
+        return str(bool(value)).lower()
+    if isinstance(value, float | np.floating):
+        value = float(value)  # repr(np.float64(x)) is "np.float64(x)" in numpy 2
+        return repr(value) if math.isfinite(value) else ""
+    if isinstance(value, np.integer):
+        return str(int(value))
     return str(value)
 
 

@@ -17,15 +17,15 @@ default-resources:
   cpus_per_task: 1
   mem_mb: 1000
   runtime: 15
-# Per-rule resources (minutes, MiB). Runtimes are generous bounds for the paper profile
-# (docs/pipeline.md has the measured costs): an event batch of 10 runs takes seconds to
-# minutes, one sensor replica up to an hour at the paper profile's 20000 s cap.
+# Per-rule resources (minutes, MiB): generous bounds for the paper profile (docs/pipeline.md has
+# the measured costs: the largest event job, 3 runs of 5000 x 420 s in the big arena, takes a
+# few CPU-minutes; one sensor replica at the paper profile's 10000 s cap, seconds).
 set-resources:
   simulate_event:
-    runtime: 60
+    runtime: 30
     mem_mb: 2000
   simulate_sensor:
-    runtime: 180
+    runtime: 30
     mem_mb: 2000
   analytic:
     runtime: 15
