@@ -72,6 +72,11 @@ _MAX_STEPS = 1 << 22
 _MAX_MOVES = 10**4
 """Relocations a series follows one by one (:meth:`DynamicModel._walk`, ~0.1-1 ms each and
 its state kept per move); the paper's series have 40 (figure 8) to 100 (figure 5)."""
+_MAX_WORK = 3 * 10**7
+"""Cell updates the run's mean field may make before it settles (:meth:`DynamicModel._fluid`,
+~1e7 a second; the paper profile's points need at most 3e6). A period much shorter than the
+forgetting time makes each period's lag kernel long: P = 0.05 s in the small arena has 58,000
+cells a period, and a 100 s run took 17 s."""
 _MAX_CELLS = 1 << 24
 """Cells of P / M in a run's mean field (:meth:`DynamicModel._fluid`): 5000 P at the paper's
 P = 420 s in the big arena is 2.4e6; --duration 1e300 asked numpy for an impossible array."""
@@ -482,6 +487,7 @@ class DynamicModel:
         u = np.zeros(n_cells)
         rate = n_obj / m  # moves per cell
         steady: tuple[int, float] | None = None
+        work = 0
 
         def spread(x: FloatArray, k: FloatArray) -> FloatArray:
             return fftconvolve(x, k) if span > 256 else np.convolve(x, k)
@@ -501,6 +507,16 @@ class DynamicModel:
                     add = add + spread(l_p * (1.0 - b), kern_l)
             end = min(n_cells, start + len(add))
             u[start:end] += rate * add[: end - start]
+            work += len(add)
+            if work > _MAX_WORK and stop < n_cells:
+                most = _MAX_WORK / len(add) * P
+                raise ConfigError(
+                    "--duration",
+                    D,
+                    f"at most about {most:.3g} s at P = {P:g} s: the run's mean field has not "
+                    f"settled after {_MAX_WORK:.0e} cell updates (P is short against the "
+                    "forgetting time); leave --duration out for the stationary means",
+                )
             if start >= 3 * m and stop - start == m:
                 prev = u[start - m : start]
                 if np.max(np.abs(u[start:stop] - prev)) < 1e-12 * max(1.0, float(prev.max())):
