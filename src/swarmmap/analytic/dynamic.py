@@ -709,7 +709,9 @@ def stale_quiet(
     beta = 0.0
     for _ in range(200):
         sigma = (q_all * (1.0 - beta)) ** (n_robots - 1)
-        learned = -math.expm1(steps * math.log1p(-min(n_robots * pr.p_s * sigma, 1.0)))
+        rate = n_robots * pr.p_s * sigma
+        # rate >= 1 (no objects, so sigma = 1, and 20 robots at P_s = 0.05): learned at once
+        learned = -math.expm1(steps * math.log1p(-rate)) if rate < 1.0 else 1.0
         tellings = (1.0 - (1.0 - sigma) ** n_robots) / sigma if sigma > 0 else n_robots
         new = min(0.999, moves * learned * tellings / n_robots)
         if abs(new - beta) < 1e-14:
