@@ -8,22 +8,16 @@ backends: [analytic, event, sensor]
 pipeline:
   split_replicas: []          # tiny runs: every replica of a point in one job
 
-figures:
+figures:                      # the fewest points that still run every rule
   sensor_duration_s: 200
-  fig4: {small_robots: [1, 4], big_robots: [4], runs: 2, duration_s: null}
-  fig5:
-    small_robots: [2]
-    small_periods_s: [8, 120]
-    big_robots: [4]
-    big_periods_s: [140]
-    runs: 2
-    duration_periods: 3
-    series_small_robots: 2
-    series_big_robots: 4
-    series_duration_periods: 2
-  fig6: {robots: [1, 4], runs: 2, duration_s: null}
-  fig7: {robots: [1, 2], periods_s: [50, 100], changes: 2, runs: 2}
-  fig8: {robots: [1, 2], period_s: 100, changes: 2, runs: 2}   # figure 7's runs at P = 100 s
+  fig4: {backends: [analytic, event], ideal: false, small_robots: [1, 2], big_robots: [2],
+         runs: 2, duration_s: null}
+  fig5: {backends: [analytic, event], small_robots: [2], small_periods_s: [8],
+         big_robots: [2], big_periods_s: [28], runs: 2, duration_periods: 3,
+         series_small_robots: 2, series_big_robots: 2, series_duration_periods: 2}
+  fig6: {robots: [1, 2], runs: 2, duration_s: null}    # every backend, --ideal too
+  fig7: {backends: [analytic, event], robots: [1, 2], periods_s: [100], changes: 2, runs: 2}
+  fig8: {backends: [analytic, event], robots: [1, 2], period_s: 100, changes: 2, runs: 2}
 
 beyond:                       # issue 6 (docs/beyond.md): tiny grids, a few seconds each
   calibration: {small_robots: [2], big_robots: [3], square_robots: [2], runs: 1, duration_s: 100}
