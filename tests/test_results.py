@@ -8,7 +8,7 @@ import pytest
 
 from swarmmap import experiment
 from swarmmap.experiment import RunSpec, run_batch, summarise, write_json
-from swarmmap.results import CorruptResultError, read_result
+from swarmmap.results import CorruptResultError, quarantine_corrupt, read_result
 from swarmmap.trace import DatabaseTrace, Outcome
 
 
@@ -56,6 +56,13 @@ def test_truncated_file(results):
         (lambda r: r.__setitem__("learning_time_s", 1e9), "after the end"),
         (lambda r: r["series"]["correct"].__setitem__(-1, 50), "more correct"),
         (lambda r: r.__setitem__("format", "swarmmap-run/0"), "schema"),
+        # derived values recomputed from the series (issue 7)
+        (lambda r: r.__setitem__("mean_correct", r["mean_correct"] * 1.01), "mean_correct"),
+        (lambda r: r.__setitem__("mean_incorrect", 0.25), "mean_incorrect"),
+        (lambda r: r["samples"]["correct"].__setitem__(-1, 0), "samples disagree"),
+        (lambda r: r["samples"]["correct"].pop(), "sample lengths"),
+        (lambda r: r.__setitem__("learning_time_s", 0.5), "not a change point"),
+        (lambda r: r.__setitem__("learning_time_s", None), "learned disagrees"),
     ],
 )
 def test_hand_edited_run(results, edit, needle):
@@ -85,3 +92,31 @@ def test_result_for_another_spec(results):
 def test_missing_file(tmp_path):
     with pytest.raises(CorruptResultError, match="unreadable"):
         read_result(tmp_path / "none.json")
+
+
+def test_quarantine_corrupt_sets_aside_what_fails_and_reads_an_unchanged_file_once(
+    results, tmp_path
+):
+    single, batch = results
+    record = tmp_path / "checked.json"
+    reads: list[str] = []
+
+    def check(path):
+        reads.append(path)
+        read_result(path)
+
+    checks = {str(single): check, str(batch): check, str(tmp_path / "absent.json"): check}
+    assert quarantine_corrupt(checks, record) == []
+    assert len(reads) == 2
+    assert quarantine_corrupt(checks, record) == []
+    assert len(reads) == 2  # unchanged since found sound: not read again
+    text = batch.read_text()
+    batch.write_text(text[:-40])
+    lines = quarantine_corrupt(checks, record)
+    assert len(lines) == 1
+    assert str(batch) in lines[0]
+    assert "not JSON" in lines[0]
+    assert "\n" not in lines[0]
+    assert not batch.exists()
+    assert (tmp_path / "batch.json.corrupt").read_text() == text[:-40]
+    assert single.exists()

@@ -1,17 +1,21 @@
 """Read a run or batch result back, and refuse it if it is not what it claims to be (issue 7).
 
 A result is trusted only when it parses, matches ``data/result.schema.yaml``, is internally
-consistent (series lengths, counts within N_s, batch summary equal to its runs) and, when the
-caller says what it expects, carries that spec. Anything else raises :class:`CorruptResultError`,
-one line naming the file and the first problem, so that the pipeline regenerates the file
-instead of plotting it.
+consistent (series lengths, counts within N_s, batch summary equal to its runs; the means, the
+regular samples and the learning time recomputed from the series of change points) and, when
+the caller says what it expects, carries that spec. Anything else raises
+:class:`CorruptResultError`, one line naming the file and the first problem, so that the
+pipeline regenerates the file instead of plotting it: :func:`quarantine_corrupt` is the pipeline's
+sweep (``workflow/rules/common.smk``), run before Snakemake builds its DAG.
 """
 
 from __future__ import annotations
 
 import json
 import math
-from collections.abc import Mapping
+import os
+import tempfile
+from collections.abc import Callable, Mapping
 from functools import cache
 from importlib import resources
 from pathlib import Path
@@ -21,8 +25,9 @@ import yaml
 from jsonschema import Draft202012Validator
 
 from swarmmap.errors import SwarmmapError
+from swarmmap.trace import DatabaseTrace
 
-__all__ = ["CorruptResultError", "check_result", "read_result"]
+__all__ = ["CorruptResultError", "check_result", "quarantine_corrupt", "read_result"]
 
 
 class CorruptResultError(SwarmmapError):
@@ -57,6 +62,30 @@ def _check_run(run: Mapping[str, Any]) -> str | None:
         return "learned disagrees with learning_time_s"
     if run["n_events"] != sum(run["events"].values()):
         return "n_events is not the sum of events"
+    return _check_derived(run)
+
+
+def _check_derived(run: Mapping[str, Any]) -> str | None:
+    """What a run derives from its series of change points, recomputed as the run did it."""
+    series, samples = run["series"], run["samples"]
+    trace = DatabaseTrace(run["n_objects"])
+    trace.time_s = list(series["time_s"])
+    trace.correct = list(series["correct"])
+    trace.incorrect = list(series["incorrect"])
+    mean_c, mean_i = trace.means(run["duration_s"])
+    for key, value in (("mean_correct", mean_c), ("mean_incorrect", mean_i)):
+        if not math.isclose(run[key], value, rel_tol=1e-9, abs_tol=1e-12):
+            return f"{key} is {run[key]!r}, the series gives {value!r}"
+    _, correct, incorrect = trace.samples(samples["dt_s"], run["duration_s"])
+    if correct != samples["correct"] or incorrect != samples["incorrect"]:
+        return "the regular samples disagree with the series"
+    t = run["learning_time_s"]
+    n = run["n_objects"]
+    if t is not None and t not in trace.time_s:
+        return f"learning_time_s {t!r} is not a change point of the series"
+    first = next((x for x, c in zip(trace.time_s, trace.correct, strict=True) if c == n), None)
+    if first is not None and (t is None or t > first):
+        return f"learning_time_s is {t!r}, but all {n} objects are known at {first!r} s"
     return None
 
 
@@ -114,3 +143,65 @@ def read_result(path: str | Path, expected_spec: Mapping[str, Any] | None = None
     if problem:
         raise CorruptResultError(path, problem)
     return result
+
+
+def quarantine_corrupt(
+    checks: Mapping[str, Callable[[str], object]], record: str | Path | None = None
+) -> list[str]:
+    """Move each existing file that its check refuses to ``<file>.corrupt``, so that the
+    pipeline regenerates it (and the bad copy stays for a look; a later one replaces it).
+
+    Parameters
+    ----------
+    checks
+        Path -> a function that reads the file and raises if it is unsound (e.g.
+        ``lambda p: read_result(p, job.expected_spec())``). Files that do not exist are skipped.
+    record
+        A JSON file of the (size, mtime) of files found sound before: an unchanged file is not
+        read again (a paper profile holds gigabytes of results), a truncated or hand-edited one
+        is. Rewritten atomically.
+
+    Returns
+    -------
+    One line per file moved aside, naming it and its first problem.
+    """
+    seen: dict[str, list[int]] = {}
+    if record is not None:
+        try:
+            with open(record) as fh:
+                seen = dict(json.load(fh))
+        except (OSError, ValueError, TypeError):
+            seen = {}  # no record yet, or a broken one: check everything
+    kept: dict[str, list[int]] = {}
+    lines = []
+    for path, check in checks.items():
+        try:
+            st = os.stat(path)
+        except OSError:
+            continue
+        stamp = [st.st_size, st.st_mtime_ns]
+        if seen.get(path) == stamp:
+            kept[path] = stamp
+            continue
+        try:
+            check(path)
+        except CorruptResultError as exc:
+            problem = exc.problem
+        except (SwarmmapError, ValueError, KeyError, TypeError, OSError) as exc:
+            problem = f"{type(exc).__name__}: {exc}".replace("\n", " ")[:200]
+        else:
+            kept[path] = stamp
+            continue
+        os.replace(path, f"{path}.corrupt")
+        lines.append(
+            f"swarmmap: {path}: corrupt result ({problem}); moved to {Path(path).name}.corrupt, "
+            "to be regenerated"
+        )
+    if record is not None and kept != seen:
+        folder = Path(record).parent
+        folder.mkdir(parents=True, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(prefix=".checked.", suffix=".tmp", dir=folder)
+        with os.fdopen(fd, "w") as fh:
+            json.dump(kept, fh, sort_keys=True)
+        os.replace(tmp, record)
+    return lines
