@@ -30,7 +30,15 @@ lint: venv
 # Snakemake 9 builds the HTML report with --report FILE (not a rule); swarmmap.paths knows where.
 SNAKEMAKE := $(BIN)/snakemake --workflow-profile workflow/profiles/default
 
+# A run killed by SIGKILL or a power loss leaves Snakemake's lock: remove it when no snakemake
+# works here (swarmmap.paths stale-lock), so that reproduce resumes; the workflow profile's
+# rerun-incomplete reruns the jobs the kill cut short (docs/reliability.md).
+unlock_stale = if $(BIN)/python -m swarmmap.paths stale-lock; then \
+	echo "swarmmap: removing the lock a killed snakemake left"; \
+	$(SNAKEMAKE) --configfile $(1) --unlock > /dev/null; fi
+
 reproduce: venv
+	@$(call unlock_stale,$(PROFILE_CONFIG))
 	$(SNAKEMAKE) --cores $(CORES) --configfile $(PROFILE_CONFIG)
 	$(MAKE) --no-print-directory report
 
@@ -38,6 +46,7 @@ report: venv
 	$(SNAKEMAKE) --configfile $(PROFILE_CONFIG) --report "$$($(BIN)/python -m swarmmap.paths report $(PROFILE_CONFIG))"
 
 smoke: venv
+	@$(call unlock_stale,config/smoke.yaml)
 	$(SNAKEMAKE) --cores $(CORES) --configfile config/smoke.yaml
 	$(SNAKEMAKE) --configfile config/smoke.yaml --report results/smoke/report.html
 

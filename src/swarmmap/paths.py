@@ -5,20 +5,23 @@ passes wildcard patterns (``Layout.table("{figure}")``) and concrete paths throu
 methods. Nothing reads a value back out of a path: values travel in the rules' params.
 
 ``python -m swarmmap.paths report CONFIG`` prints the HTML report's path for a profile (the
-Makefile's ``reproduce`` target uses it).
+Makefile's ``reproduce`` target uses it); ``python -m swarmmap.paths stale-lock`` exits 0 when
+a killed run left Snakemake's lock here (the Makefile then unlocks before resuming).
 """
 
 from __future__ import annotations
 
 import contextlib
+import itertools
 import os
 import sys
 import traceback
 from collections.abc import Iterator, Mapping
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Any
 
-__all__ = ["FIGURES", "Layout", "job_log", "layout_for", "put_cli_on_path"]
+__all__ = ["FIGURES", "Layout", "job_log", "layout_for", "put_cli_on_path", "stale_lock"]
 
 FIGURES = ("fig4", "fig5", "fig6", "fig7", "fig8")
 
@@ -74,6 +77,10 @@ class Layout:
     def report(self) -> str:
         return f"{self.root}/report.html"
 
+    def checked(self) -> str:
+        """The (size, mtime) of the results found sound (``results.quarantine_corrupt``)."""
+        return f"{self.root}/.checked.json"
+
     def log(self, *parts: str) -> str:
         return f"{self.root}/logs/" + "/".join(parts) + ".log"
 
@@ -111,12 +118,51 @@ def put_cli_on_path() -> None:
         os.environ["PATH"] = os.pathsep.join([scripts, path]) if path else scripts
 
 
+def stale_lock(workdir: str | os.PathLike[str] = ".") -> bool:
+    """Whether Snakemake's lock in ``workdir`` was left by a run killed by SIGKILL or a power
+    loss: lock files exist and no snakemake process works in that folder.
+
+    Reads ``/proc`` (Linux); elsewhere it answers False and Snakemake's own message says to
+    run ``--unlock``.
+    """
+    root = Path(workdir).resolve()
+    if not any((root / ".snakemake" / "locks").glob("*.lock")):
+        return False
+    proc = Path("/proc")
+    if not proc.is_dir():
+        return False
+    for entry in proc.iterdir():
+        if not entry.name.isdigit() or int(entry.name) == os.getpid():
+            continue
+        try:
+            argv = [
+                a.decode(errors="replace") for a in (entry / "cmdline").read_bytes().split(b"\0")
+            ]
+            cwd = (entry / "cwd").resolve()
+        except OSError:
+            continue
+        if not any(os.path.basename(a) == "snakemake" for a in argv[:3]):
+            continue
+        where = cwd
+        for flag, value in itertools.pairwise(argv):
+            if flag in ("-d", "--directory"):
+                where = (cwd / value).resolve()
+            elif flag.startswith("--directory="):
+                where = (cwd / flag.partition("=")[2]).resolve()
+        if where == root:
+            return False
+    return True
+
+
 def _main(argv: list[str]) -> int:
     from swarmmap.config import load_config
     from swarmmap.errors import SwarmmapError
 
+    if argv[:1] == ["stale-lock"] and len(argv) <= 2:
+        # exit 0: a killed run's lock is left here (the Makefile then unlocks); 1: none
+        return 0 if stale_lock(argv[1] if len(argv) == 2 else ".") else 1
     if len(argv) != 2 or argv[0] != "report":
-        print("usage: python -m swarmmap.paths report CONFIG", file=sys.stderr)
+        print("usage: python -m swarmmap.paths report CONFIG | stale-lock [DIR]", file=sys.stderr)
         return 2
     try:
         print(layout_for(load_config(argv[1])).report())

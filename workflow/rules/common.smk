@@ -8,7 +8,8 @@ from swarmmap import sweeps
 from swarmmap.config import validate
 from swarmmap.errors import SwarmmapError
 from swarmmap.paths import FIGURES, layout_for, put_cli_on_path
-from swarmmap.tables import figure_jobs
+from swarmmap.results import quarantine_corrupt, read_result
+from swarmmap.tables import analytic_results, figure_jobs
 
 try:
     config.update(validate(config))
@@ -23,6 +24,34 @@ for _line in _skipped:
 PLANS = sweeps.plan(config, BACKENDS)
 SPLIT = config["pipeline"]["split_replicas"]
 JOBS = sweeps.run_jobs(PLANS, SPLIT)
+
+
+def _analytic_check(points):
+    def check(path):
+        if set(analytic_results(path)) != set(points):
+            raise ValueError("its points are not the plan's")
+
+    return check
+
+
+def _result_checks():
+    """Every result file of the plan, with the reading that must succeed on it."""
+    checks = {}
+    for backend, jobs in JOBS.items():
+        for key, job in jobs.items():
+            spec = job.expected_spec()
+            checks[LAYOUT.run(backend, key)] = lambda p, spec=spec: read_result(p, spec)
+    for name, figure_plan in PLANS.items():
+        if figure_plan.analytic:
+            checks[LAYOUT.analytic(name)] = _analytic_check(figure_plan.analytic)
+    return checks
+
+
+# A truncated or hand-edited result is named and moved aside before the DAG is built, so that
+# Snakemake regenerates it instead of tabulating it (docs/reliability.md).
+if workflow.is_main_process:
+    for _line in quarantine_corrupt(_result_checks(), LAYOUT.checked()):
+        print(_line, file=sys.stderr)
 
 
 wildcard_constraints:
