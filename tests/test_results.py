@@ -106,17 +106,18 @@ def test_quarantine_corrupt_sets_aside_what_fails_and_reads_an_unchanged_file_on
         read_result(path)
 
     checks = {str(single): check, str(batch): check, str(tmp_path / "absent.json"): check}
-    assert quarantine_corrupt(checks, record) == []
+    assert quarantine_corrupt(checks, record) == {}
     assert len(reads) == 2
-    assert quarantine_corrupt(checks, record) == []
+    assert quarantine_corrupt(checks, record) == {}
     assert len(reads) == 2  # unchanged since found sound: not read again
     text = batch.read_text()
     batch.write_text(text[:-40])
     lines = quarantine_corrupt(checks, record)
-    assert len(lines) == 1
-    assert str(batch) in lines[0]
-    assert "not JSON" in lines[0]
-    assert "\n" not in lines[0]
+    assert list(lines) == [str(batch)]
+    line = lines[str(batch)]
+    assert str(batch) in line
+    assert "not JSON" in line
+    assert "\n" not in line
     assert not batch.exists()
     assert (tmp_path / "batch.json.corrupt").read_text() == text[:-40]
     assert single.exists()

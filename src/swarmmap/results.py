@@ -147,7 +147,7 @@ def read_result(path: str | Path, expected_spec: Mapping[str, Any] | None = None
 
 def quarantine_corrupt(
     checks: Mapping[str, Callable[[str], object]], record: str | Path | None = None
-) -> list[str]:
+) -> dict[str, str]:
     """Move each existing file that its check refuses to ``<file>.corrupt``, so that the
     pipeline regenerates it (and the bad copy stays for a look; a later one replaces it).
 
@@ -163,7 +163,8 @@ def quarantine_corrupt(
 
     Returns
     -------
-    One line per file moved aside, naming it and its first problem.
+    The files moved aside, each with one line naming it and its first problem. Snakemake does
+    not rebuild a missing input of an up-to-date output: the caller removes those outputs.
     """
     seen: dict[str, list[int]] = {}
     if record is not None:
@@ -173,7 +174,7 @@ def quarantine_corrupt(
         except (OSError, ValueError, TypeError):
             seen = {}  # no record yet, or a broken one: check everything
     kept: dict[str, list[int]] = {}
-    lines = []
+    lines: dict[str, str] = {}
     for path, check in checks.items():
         try:
             st = os.stat(path)
@@ -193,7 +194,7 @@ def quarantine_corrupt(
             kept[path] = stamp
             continue
         os.replace(path, f"{path}.corrupt")
-        lines.append(
+        lines[path] = (
             f"swarmmap: {path}: corrupt result ({problem}); moved to {Path(path).name}.corrupt, "
             "to be regenerated"
         )

@@ -1,4 +1,5 @@
 # Config validation, the pipeline's plan and every input function (no rules here).
+import os
 import sys
 from dataclasses import asdict
 
@@ -45,13 +46,6 @@ def _result_checks():
         if figure_plan.analytic:
             checks[LAYOUT.analytic(name)] = _analytic_check(figure_plan.analytic)
     return checks
-
-
-# A truncated or hand-edited result is named and moved aside before the DAG is built, so that
-# Snakemake regenerates it instead of tabulating it (docs/reliability.md).
-if workflow.is_main_process:
-    for _line in quarantine_corrupt(_result_checks(), LAYOUT.checked()):
-        print(_line, file=sys.stderr)
 
 
 wildcard_constraints:
@@ -109,3 +103,57 @@ def get_compare_outputs():
 def write_yaml(path, data):
     with open(path, "w") as fh:
         yaml.safe_dump(data, fh, sort_keys=True)
+
+
+def _drop_stale_tables():
+    """Remove each table some of whose results are missing (moved aside, or deleted by hand):
+    Snakemake rebuilds a missing input only for an output it has to make."""
+    for name, figure_plan in PLANS.items():
+        inputs = get_run_files(name) + (
+            [LAYOUT.analytic(name)] if figure_plan.analytic else []
+        )
+        missing = [p for p in inputs if not os.path.exists(p)]
+        tables = [LAYOUT.table(name), LAYOUT.runs_table(name)]
+        if missing and any(os.path.exists(t) for t in tables):
+            for table in tables:
+                if os.path.exists(table):
+                    os.remove(table)
+            print(
+                f"swarmmap: {name}'s tables removed: {missing[0]} is missing (to be regenerated)",
+                file=sys.stderr,
+            )
+
+
+def _dry_run():
+    """Whether this snakemake only looks (--dry-run, --lint, --summary...): then touch nothing."""
+    looks = {
+        "-n",
+        "--dry-run",
+        "--dryrun",
+        "--lint",
+        "--summary",
+        "-S",
+        "--detailed-summary",
+    }
+    looks |= {
+        "-D",
+        "--list-rules",
+        "-l",
+        "--dag",
+        "--rulegraph",
+        "--filegraph",
+        "--report",
+    }
+    return any(
+        a in looks or (a[:1] == "-" and a[1:2] != "-" and "n" in a[1:])
+        for a in sys.argv[1:]
+    )
+
+
+# A truncated or hand-edited result is named and moved aside before the DAG is built, and the
+# tables made from it removed, so that Snakemake regenerates it instead of tabulating it
+# (docs/reliability.md).
+if workflow.is_main_process and not _dry_run():
+    for _line in quarantine_corrupt(_result_checks(), LAYOUT.checked()).values():
+        print(_line, file=sys.stderr)
+    _drop_stale_tables()
