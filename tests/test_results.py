@@ -74,12 +74,23 @@ def test_hand_edited_run(results, edit, needle):
         read_result(single)
 
 
-def test_hand_edited_batch_summary(results):
+@pytest.mark.parametrize(
+    ("key", "factor"),
+    [
+        ("mean_time_s", 0.5),
+        ("std_time_s", 2.0),
+        ("median_time_s", 1.1),
+        ("mean_correct", 1.01),
+        ("mean_incorrect", 3.0),
+        ("n_events", 2),
+    ],
+)
+def test_hand_edited_batch_summary(results, key, factor):
     _, batch = results
     data = json.loads(batch.read_text())
-    data["mean_time_s"] *= 0.5
+    data[key] = (data[key] or 1) * factor
     batch.write_text(json.dumps(data))
-    with pytest.raises(CorruptResultError, match="mean_time_s"):
+    with pytest.raises(CorruptResultError, match=key):
         read_result(batch)
 
 

@@ -21,6 +21,7 @@ from importlib import resources
 from pathlib import Path
 from typing import Any
 
+import numpy as np
 import yaml
 from jsonschema import Draft202012Validator
 
@@ -65,6 +66,27 @@ def _check_run(run: Mapping[str, Any]) -> str | None:
     return _check_derived(run)
 
 
+def _check_summary(batch: Mapping[str, Any], runs: list[Any], times: list[float]) -> str | None:
+    """A batch's summary recomputed from its runs, as ``experiment.summarise`` makes it."""
+    n = len(times)
+    want = {
+        "mean_time_s": float(np.mean(times)) if n else None,
+        "std_time_s": float(np.std(times, ddof=1)) if n > 1 else None,
+        "median_time_s": float(np.median(times)) if n else None,
+        "mean_correct": float(np.mean([r["mean_correct"] for r in runs])),
+        "mean_incorrect": float(np.mean([r["mean_incorrect"] for r in runs])),
+    }
+    for key, value in want.items():
+        got = batch[key]
+        if (got is None) != (value is None) or (
+            value is not None and not math.isclose(got, value, rel_tol=1e-9, abs_tol=1e-12)
+        ):
+            return f"{key} disagrees with the runs"
+    if batch["n_events"] != sum(r["n_events"] for r in runs):
+        return "n_events disagrees with the runs"
+    return None
+
+
 def _check_derived(run: Mapping[str, Any]) -> str | None:
     """What a run derives from its series of change points, recomputed as the run did it."""
     series, samples = run["series"], run["samples"]
@@ -106,10 +128,9 @@ def check_result(result: Any, expected_spec: Mapping[str, Any] | None = None) ->
         times = [r["learning_time_s"] for r in runs if r["learning_time_s"] is not None]
         if result["n_learned"] != len(times):
             return "n_learned disagrees with the runs"
-        if times and not math.isclose(
-            result["mean_time_s"], sum(times) / len(times), rel_tol=1e-9, abs_tol=1e-9
-        ):
-            return "mean_time_s disagrees with the runs"
+        problem = _check_summary(result, runs, times)
+        if problem:
+            return problem
     if expected_spec is not None:
         spec = dict(result["spec"])
         for key, want in expected_spec.items():
