@@ -212,6 +212,8 @@ def test_jobs_are_self_contained_under_a_cluster_executor(tmp_path):
         "4",
         "--latency-wait",
         "5",
+        "--seconds-between-status-checks",
+        "1",
     )
     submitted = (tmp_path / "submitted.txt").read_text().splitlines()
     # two event points, the analytic sweep and the table, each its own submitted process
