@@ -15,6 +15,7 @@ from swarmmap.calibration import (
     calibrated_config,
     calibrated_plan,
     calibration_summary,
+    censored_points,
     deep_merge,
     measure,
     measurement_points,
@@ -274,8 +275,12 @@ def test_summary_rel_error_against_the_sensor():
         row("analytic", "as_printed", 50.0),
         row("analytic", "calibrated", None),
         row("analytic", "as_printed", 50.0, n=3),  # no sensor at n = 3
+        {**row("sensor", "default", 80.0, n=4), "n_censored": 1},  # biased low: left out
+        row("event", "default", 120.0, n=4),
+        {**row("event", "calibrated", 90.0, n=2), "n_censored": 2, "variant": "ideal"},
     ]
     out = calibration_summary(rows)
+    assert censored_points(rows) == {("fig4", "small", "event", "as_printed"): 1}
     assert all(tuple(r) == SUMMARY_COLUMNS for r in out)
     got = {(r["backend"], r["variant"]): r["rel_error"] for r in out}
     assert got == {

@@ -106,6 +106,7 @@ def test_optimum_tables_mark_the_optimum():
             "beyond.optimum.event_arenas=[square]",
             "beyond.optimum.event_runs=5",
             "beyond.optimum.variants=[consistent]",
+            "beyond.optimum.event_scan=0",
         ]
     )
     curves, tests = optimum_tables(cfg)
@@ -115,6 +116,19 @@ def test_optimum_tables_mark_the_optimum():
     assert {r["n_robots"] for r in ev} == {2, 4, 5, 6, 9}
     assert all(r["n_runs"] == 5 and r["ci_low"] <= r["mean_s"] <= r["ci_high"] for r in ev)
     assert {t["n_robots"] for t in tests} == {2, 4, 6, 9}
+    assert sum(r["event_best"] for r in ev) == 1
+    # the scan adds log-spaced team sizes from 1 to 2 n*
+    cfg_scan = load_config(
+        overrides=[
+            "beyond.optimum.arenas=[square]",
+            "beyond.optimum.event_arenas=[square]",
+            "beyond.optimum.event_runs=3",
+            "beyond.optimum.variants=[consistent]",
+            "beyond.optimum.event_scan=6",
+        ]
+    )
+    ev_scan = [r for r in optimum_tables(cfg_scan)[0] if r["backend"] == "event"]
+    assert {r["n_robots"] for r in ev_scan} == {1, 2, 3, 4, 5, 6, 9, 10}
 
 
 def test_optimal_team_figure_draws(tmp_path):
@@ -159,3 +173,12 @@ def test_optimal_team_figure_draws(tmp_path):
     ]
     save(optimal_team(curves, tests), tmp_path / "o.png")
     assert (tmp_path / "o.png").stat().st_size > 1000
+
+
+def test_scan_sizes():
+    from swarmmap.optimum import scan_sizes
+
+    assert scan_sizes(5, 6) == [1, 2, 3, 4, 6, 10]
+    assert scan_sizes(52, 4)[0] == 1
+    assert scan_sizes(52, 4)[-1] == 104
+    assert scan_sizes(5, 1) == []

@@ -75,6 +75,7 @@ __all__ = [
     "calibrated_figures",
     "calibrated_plan",
     "calibration_summary",
+    "censored_points",
     "deep_merge",
     "measure",
     "measurement_points",
@@ -860,22 +861,35 @@ _SUMMARY_VARIANTS = {
 }
 
 
+def _censored(row: Mapping[str, Any]) -> bool:
+    return bool(row.get("n_censored"))
+
+
 def calibration_summary(
     rows: Iterable[Mapping[str, Any]], reference_backend: str = "sensor"
 ) -> list[dict[str, Any]]:
     """summary.csv rows: rel_error = (mean - reference mean) / reference mean of the learning
-    time, at every point of the figures' tables where the reference has a mean."""
+    time, at every point of the figures' tables where the reference has a mean.
+
+    A mean over the runs that learned is biased low when some runs did not (censored at the
+    run's length or cap): a point is left out when the reference or the series has a censored
+    run (:func:`censored_points` counts them). An infinite model mean (equation (1) as printed,
+    one robot) gives an empty rel_error.
+    """
     rows = [r for r in rows if r["metric"] == "learning_time_s" and r.get("time_s") is None]
     ref = {
         (r["figure"], r["panel"], r["n_robots"]): r["mean"]
         for r in rows
-        if r["backend"] == reference_backend and r["variant"] == "default" and r["mean"]
+        if r["backend"] == reference_backend
+        and r["variant"] == "default"
+        and r["mean"]
+        and not _censored(r)
     }
     out = []
     for r in rows:
         variant = _SUMMARY_VARIANTS.get((r["backend"], r["variant"]))
         key = (r["figure"], r["panel"], r["n_robots"])
-        if variant is None or key not in ref:
+        if variant is None or key not in ref or _censored(r):
             continue
         mean = r["mean"]
         out.append(
@@ -897,15 +911,41 @@ def calibration_summary(
     return out
 
 
+def censored_points(
+    rows: Iterable[Mapping[str, Any]], reference_backend: str = "sensor"
+) -> dict[tuple[str, str, str, str], int]:
+    """{(figure, arena, backend, variant): points left out of the summary for censoring}."""
+    rows = [r for r in rows if r["metric"] == "learning_time_s" and r.get("time_s") is None]
+    ref_cens = {
+        (r["figure"], r["panel"], r["n_robots"])
+        for r in rows
+        if r["backend"] == reference_backend and r["variant"] == "default" and _censored(r)
+    }
+    out: dict[tuple[str, str, str, str], int] = {}
+    for r in rows:
+        variant = _SUMMARY_VARIANTS.get((r["backend"], r["variant"]))
+        if variant is None:
+            continue
+        if _censored(r) or (r["figure"], r["panel"], r["n_robots"]) in ref_cens:
+            key = (r["figure"], r["arena"], r["backend"], variant)
+            out[key] = out.get(key, 0) + 1
+    return out
+
+
 def _cell(x: Any, spec: str = ".3g") -> str:
     if x is None or (isinstance(x, float) and not math.isfinite(x)):
         return "–"
     return format(x, spec) if isinstance(x, float) else html.escape(str(x))
 
 
-def summary_html(summary: Sequence[Mapping[str, Any]], calibration: Mapping[str, Any]) -> str:
+def summary_html(
+    summary: Sequence[Mapping[str, Any]],
+    calibration: Mapping[str, Any],
+    left_out: Mapping[tuple[str, str, str, str], int] | None = None,
+) -> str:
     """The report's calibration section: the measured rates against the paper's, and each
-    variant's distance from the sensor backend (median and largest |rel_error| per series)."""
+    variant's distance from the sensor backend (median and largest |rel_error| per series;
+    ``left_out``: points without a comparable mean, :func:`censored_points`)."""
     out = [
         "<h3>Rates measured by the sensor backend</h3>",
         f"<p>Pooled over the measurement runs; interval: {calibration['confidence']:g} "
@@ -937,7 +977,8 @@ def summary_html(summary: Sequence[Mapping[str, Any]], calibration: Mapping[str,
         "<p>rel_error = (mean - sensor mean) / sensor mean of the learning time at every point of "
         "figures 4 and 6 where the sensor backend has a mean.</p>",
         "<table><tr><th>figure</th><th>arena</th><th>backend</th><th>variant</th><th>points</th>"
-        "<th>median rel_error</th><th>median |rel_error|</th><th>largest |rel_error|</th></tr>",
+        "<th>median rel_error</th><th>median |rel_error|</th><th>largest |rel_error|</th>"
+        "<th>points left out (censored runs)</th></tr>",
     ]
     groups: dict[tuple, list[float]] = {}
     for r in summary:
@@ -945,6 +986,9 @@ def summary_html(summary: Sequence[Mapping[str, Any]], calibration: Mapping[str,
         groups.setdefault(key, [])
         if r["rel_error"] is not None:
             groups[key].append(float(r["rel_error"]))
+    left_out = dict(left_out or {})
+    for key in left_out:
+        groups.setdefault(key, [])
     for key, v in groups.items():
         med = float(np.median(v)) if v else None
         mabs = float(np.median(np.abs(v))) if v else None
@@ -953,10 +997,10 @@ def summary_html(summary: Sequence[Mapping[str, Any]], calibration: Mapping[str,
             "<tr>"
             + "".join(f"<td>{k}</td>" for k in key)
             + f"<td>{len(v)}</td><td>{_cell(med, '+.0%')}</td><td>{_cell(mabs, '.0%')}</td>"
-            f"<td>{_cell(big, '.0%')}</td></tr>"
+            f"<td>{_cell(big, '.0%')}</td><td>{left_out.get(key, 0)}</td></tr>"
         )
     if not groups:
-        out.append('<tr><td colspan="8">no point with a sensor-backend mean</td></tr>')
+        out.append('<tr><td colspan="9">no point with a sensor-backend mean</td></tr>')
     out.append("</table>")
     return "\n".join(out) + "\n"
 
@@ -972,4 +1016,4 @@ def write_summary(
     rows = [r for p in table_paths for r in read_table(p)]
     summary = calibration_summary(rows)
     write_table(summary_path, SUMMARY_COLUMNS, summary)
-    _write_text(html_path, summary_html(summary, read_rates(rates_path)))
+    _write_text(html_path, summary_html(summary, read_rates(rates_path), censored_points(rows)))

@@ -14,9 +14,11 @@ log-concave in n), so the descent ends at the global minimum, which tests check 
 search of the whole grid.
 
 *Event confirmation* (:func:`confirm`): static runs of the event backend (global
-communication, until learned) at n*, at its neighbours n* - 1 and n* + 1, and at the nearest
+communication, until learned) at n*, at its neighbours n* - 1 and n* + 1, at the nearest
 team sizes on each side where the model's T exceeds T(n*) by ``min_effect`` (far enough that a
-difference is detectable with ``event_runs`` runs). For each neighbour two one-sided tests of
+difference is detectable with ``event_runs`` runs), and at ``event_scan`` team sizes
+log-spaced from 1 to 2 n* (:func:`scan_sizes`), where the event backend's own fastest team
+size is read (``event_best``). For each neighbour two one-sided tests of
 "the neighbour is slower than n*": Mann-Whitney U (``scipy.stats.mannwhitneyu``, alternative
 "greater") and Welch's t (``scipy.stats.ttest_ind``, ``equal_var=False``). Seeds are fixed per
 (arena, n). A run censored at ``run.static_cap_s`` enters the rank test at the cap (a lower
@@ -48,6 +50,7 @@ __all__ = [
     "neighbours",
     "one_sided_tests",
     "optimum_tables",
+    "scan_sizes",
     "write_optimum",
 ]
 
@@ -65,6 +68,7 @@ CURVE_COLUMNS = (
     "n_runs",
     "n_censored",
     "optimum",
+    "event_best",
 )
 TEST_COLUMNS = (
     "arena",
@@ -192,6 +196,14 @@ def event_learning_times(
     return times, censored
 
 
+def scan_sizes(n_opt: int, points: int) -> list[int]:
+    """``points`` team sizes log-spaced from 1 to 2 n* (rounded, without repeats): where the
+    event backend's own minimum is looked for."""
+    if points < 2:
+        return []
+    return sorted({round(float(x)) for x in np.geomspace(1, max(2, 2 * n_opt), points)})
+
+
 def one_sided_tests(t_opt: Iterable[float], t_other: Iterable[float]) -> dict[str, float]:
     """Mann-Whitney U and Welch's t of "``t_other`` is larger than ``t_opt``" (one-sided)."""
     a, b = np.asarray(list(t_opt), dtype=float), np.asarray(list(t_other), dtype=float)
@@ -229,6 +241,7 @@ def confirm(
         nb = neighbours(by_n, n_opt, float(o["min_effect"]))
         plan.append((variant, n_opt, n_cont, nb, by_n))
         needed |= {n_opt, *(m for _, _, m in nb)}
+        needed |= set(scan_sizes(n_opt, int(o["event_scan"])))
     times = {
         n: event_learning_times(config, arena, n, o["event_runs"], jobs) for n in sorted(needed)
     }
@@ -289,6 +302,7 @@ def optimum_tables(
         times, rows = confirm(config, arena, curves, jobs)
         test_rows += rows
         opts = {c[1] for c in curves.values()}
+        best = min(times, key=lambda n: float(np.mean(times[n][0])))
         for n, (t, cens) in times.items():
             lo, hi = _ci(t)
             curve_rows.append(
@@ -306,6 +320,7 @@ def optimum_tables(
                     "n_runs": len(t),
                     "n_censored": cens,
                     "optimum": n in opts,
+                    "event_best": n == best,
                 }
             )
     return curve_rows, test_rows

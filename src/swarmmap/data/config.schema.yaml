@@ -684,6 +684,12 @@ properties:
             maximum: 100000
             default: 200
             description: Event runs per team size tested.
+          event_scan:
+            type: integer
+            minimum: 0
+            maximum: 100
+            default: 6
+            description: Also run the event backend at this many team sizes log-spaced from 1 to 2 n* (its own fastest team size); 0 or 1, none.
           min_effect:
             type: number
             exclusiveMinimum: 0

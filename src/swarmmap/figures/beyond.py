@@ -198,6 +198,19 @@ def optimal_team(curves: Sequence[Row], tests: Sequence[Row]) -> Figure:
                     linestyle="none",
                     **{k: v for k, v in st.kwargs().items() if k != "linestyle"},
                 )
+                for r in rs:
+                    if r.get("event_best"):
+                        ax.plot(
+                            r["n_robots"],
+                            r["mean_s"],
+                            marker="*",
+                            markersize=10,
+                            color=st.color,
+                            markeredgecolor="white",
+                            linestyle="none",
+                            label="event: fastest team size measured",
+                            zorder=6,
+                        )
         mine = [t for t in tests if t["arena"] == arena and t["variant"] == _first_variant(sel)]
         if mine:
             text = "\n".join(
