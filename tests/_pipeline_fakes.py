@@ -13,6 +13,7 @@ from dataclasses import asdict
 from pathlib import Path
 
 import numpy as np
+import yaml
 
 from swarmmap import experiment, sweeps
 from swarmmap.config import apply_overrides, validate
@@ -22,6 +23,27 @@ from swarmmap.tables import analytic_sweep_dict, figure_jobs, write_figure_table
 from swarmmap.trace import DatabaseTrace, Outcome
 
 ALL = ["analytic", "event", "sensor"]
+
+# The sweeps the fake tables are built for: small, every backend and variant in every figure,
+# independent of the shipped profiles (which change with CI's needs).
+FAKE_SWEEPS = """
+profile: fake
+seed: 7
+figures:
+  sensor_duration_s: 200
+  fig4: {small_robots: [1, 2, 4], big_robots: [2, 4], runs: 2, duration_s: null}
+  fig5: {small_robots: [2], small_periods_s: [8, 40, 120], big_robots: [4],
+         big_periods_s: [28, 140], runs: 2, duration_periods: 3, series_small_robots: 2,
+         series_big_robots: 4, series_duration_periods: 2}
+  fig6: {robots: [1, 2, 4], runs: 2, duration_s: null}
+  fig7: {robots: [1, 2], periods_s: [50, 200], changes: 2, runs: 2}
+  fig8: {robots: [1, 2, 4], period_s: 100, changes: 2, runs: 2}
+"""
+
+
+def fake_config():
+    """The validated config of :data:`FAKE_SWEEPS`."""
+    return validate(yaml.safe_load(FAKE_SWEEPS))
 
 
 def fake_simulate(scenario, streams):

@@ -6,8 +6,7 @@ from pathlib import Path
 
 import pytest
 
-from _pipeline_fakes import build_tables
-from swarmmap.config import load_config
+from _pipeline_fakes import build_tables, fake_config
 from swarmmap.figures import FIGURES, draw, save
 from swarmmap.figures.style import series_order, series_style
 from swarmmap.tables import read_table
@@ -21,7 +20,7 @@ def tables(tmp_path_factory):
     try:
         built = build_tables(
             tmp_path_factory.mktemp("results"),
-            load_config(ROOT / "config" / "smoke.yaml"),
+            fake_config(),
             monkeypatch=mp,
         )
     finally:

@@ -8,9 +8,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from _pipeline_fakes import build_tables
+from _pipeline_fakes import build_tables, fake_config
 from swarmmap import sweeps
-from swarmmap.config import load_config
 from swarmmap.results import CorruptResultError
 from swarmmap.tables import (
     RUNS_COLUMNS,
@@ -26,7 +25,7 @@ ROOT = Path(__file__).resolve().parents[1]
 
 @pytest.fixture(scope="module")
 def smoke():
-    return load_config(ROOT / "config" / "smoke.yaml")
+    return fake_config()
 
 
 @pytest.fixture(scope="module")

@@ -12,8 +12,9 @@ Two tables per figure:
     draws one run.
 ``tables/figN_runs.csv``
     The per-run values behind those means (columns :data:`RUNS_COLUMNS`), which the comparison's
-    Welch and Kolmogorov-Smirnov tests need: ``learning_time_s`` (empty when censored),
-    ``mean_correct``, ``mean_incorrect`` and, in time-series panels, ``fluctuation_correct``,
+    Welch and Kolmogorov-Smirnov tests need, the metrics the panel shows: ``learning_time_s``
+    (empty when censored) in learning-time panels, ``mean_correct`` and ``mean_incorrect`` in the
+    others and, in time-series panels, also ``fluctuation_correct``,
     the standard deviation along the run of the database's correct count after
     ``burn_in_periods`` periods (section 5.2). Analytic rows carry the model's value with an
     empty ``replica``.
@@ -184,7 +185,9 @@ def _sim_rows(rows: _Rows, panel: Panel, point: SimPoint, runs: list[dict], burn
             rows.add(base, "incorrect", float(i), None, 1, 0, t)
     burn_in_s = burn_in * (point.period_s or 0.0)
     for k, r in enumerate(runs):
-        rows.add_run(base, k, "learning_time_s", r["learning_time_s"])
+        if panel.kind == "learning_time":
+            rows.add_run(base, k, "learning_time_s", r["learning_time_s"])
+            continue
         rows.add_run(base, k, "mean_correct", r["mean_correct"])
         rows.add_run(base, k, "mean_incorrect", r["mean_incorrect"])
         if panel.kind == "series":
