@@ -28,7 +28,8 @@ class ConfigError(SwarmmapError):
         self.field = field
         self.value = value
         self.allowed = allowed
-        super().__init__(f"{field}: {value!r} is not allowed; expected {allowed}")
+        message = f"{field}: {value!r} is not allowed; expected {allowed}"
+        super().__init__(message.replace("\n", "\\n"))  # one line, whatever the field holds
 
     def __reduce__(self) -> tuple[Any, ...]:
         # Pickle by the constructor's arguments, not ``args`` (the message): a backend's error

@@ -40,7 +40,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         return int(args.handler(args))
     except SwarmmapError as exc:
-        print(f"swarmmap {args.command}: error: {exc}", file=sys.stderr)
+        message = str(exc).replace("\n", "\\n")  # one line, whatever the value holds
+        print(f"swarmmap {args.command}: error: {message}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
         print(f"swarmmap {args.command}: interrupted", file=sys.stderr)
