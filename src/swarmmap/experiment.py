@@ -12,6 +12,8 @@ import hashlib
 import json
 import math
 import os
+import shlex
+import sys
 import tempfile
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from concurrent.futures import ProcessPoolExecutor
@@ -37,6 +39,7 @@ __all__ = [
     "RunSpec",
     "derive_seed",
     "object_phases",
+    "rerun_command",
     "run",
     "run_batch",
     "scenario_for",
@@ -329,3 +332,81 @@ def write_json(path: str | Path, result: Mapping[str, Any]) -> None:
     except BaseException:
         Path(tmp).unlink(missing_ok=True)
         raise
+
+
+def rerun_command(
+    result: Mapping[str, Any], config_path: str | None = None, out: str = "rerun.json"
+) -> str:
+    """The one shell command that reruns a run or batch result alone, byte for byte.
+
+    A result records its spec (seed, replica, overrides) and the config sections it depends on;
+    with the same swarmmap version (``result["version"]``) the command writes the same bytes to
+    ``out``. ``config_path`` is the config file the run was given (the pipeline's
+    ``results/<profile>/config.<backend>.yaml``); it may be left out when the recorded config is
+    the schema's defaults with the spec's overrides.
+
+    Raises
+    ------
+    ConfigError
+        When the config (file or defaults, with the overrides) is not the one recorded.
+    """
+    from swarmmap.config import load_config  # config sits beside, not below, the run contract
+
+    spec = result["spec"]
+    batch = result.get("format") == BATCH_FORMAT
+    overrides = [str(o) for o in spec["overrides"]]
+    config = load_config(config_path, overrides)
+    fields = {k: spec[k] for k in RunSpec.__dataclass_fields__ if k != "overrides"}
+    fields["replica"] = fields["replica"] or 0
+    rs = RunSpec(**fields, overrides=tuple(overrides))
+    recorded = (result["runs"][0] if batch else result)["config"]
+    if json.loads(json.dumps(_relevant_config(rs, config))) != recorded:
+        where = "the defaults" if config_path is None else config_path
+        raise ConfigError(
+            "--config",
+            config_path,
+            f"the config this result was run with ({where} with its overrides differs; "
+            f"the pipeline's is results/<profile>/config.{rs.backend}.yaml)",
+        )
+    args = ["swarmmap", "run", "--backend", rs.backend, "--comm", rs.comm, "--arena", rs.arena]
+    args += ["--robots", str(rs.n_robots)]
+    if rs.n_objects is not None:
+        args += ["--objects", str(rs.n_objects)]
+    args += ["--static"] if rs.period_s is None else ["--period", repr(float(rs.period_s))]
+    if rs.duration_s is not None:
+        args += ["--duration", repr(float(rs.duration_s))]
+    args += ["--seed", str(rs.seed)]
+    args += ["--runs", str(result["n_runs"])] if batch else ["--replica", str(rs.replica)]
+    if rs.ideal:
+        args.append("--ideal")
+    for o in overrides:
+        args += ["--set", o]
+    if config_path is not None:
+        args += ["--config", str(config_path)]
+    return shlex.join([*args, "--out", out])
+
+
+def _main(argv: list[str]) -> int:
+    """``python -m swarmmap.experiment rerun RESULT [CONFIG]``: print the result's rerun command."""
+    from swarmmap.results import read_result
+
+    if not 2 <= len(argv) <= 3 or argv[0] != "rerun":
+        print("usage: python -m swarmmap.experiment rerun RESULT [CONFIG]", file=sys.stderr)
+        return 2
+    try:
+        result = read_result(argv[1])
+        print(rerun_command(result, argv[2] if len(argv) == 3 else None))
+    except SwarmmapError as exc:
+        print(f"swarmmap.experiment: error: {exc}", file=sys.stderr)
+        return 2
+    if result["version"] != __version__:
+        print(
+            f"swarmmap.experiment: note: the result was made by swarmmap {result['version']}, "
+            f"this is {__version__}: the bytes may differ",
+            file=sys.stderr,
+        )
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(_main(sys.argv[1:]))
