@@ -1,0 +1,115 @@
+"""A paper-length event run: wall time, peak memory and result size (issue 7, docs/benchmarks.md).
+
+The run is figure 5's longest point: big arena, 15 robots, local communication, P = 420 s,
+5000 P = 2.1e6 s. Each length (a fraction of 5000 P) runs in its own child process, so that
+each peak RSS is that run's alone; memory is bounded when the peak does not grow with the
+run's length beyond what the result itself holds (its change points and samples).
+
+    .venv/bin/python benchmarks/long_run.py                 # 1 %, 10 % and 100 % of 5000 P
+    .venv/bin/python benchmarks/long_run.py --fractions 1   # the paper-length run alone
+    .venv/bin/python benchmarks/long_run.py --sample-dt 1050  # as the pipeline records it
+
+Prints one row per length: simulated seconds, wall seconds, simulated seconds per wall second,
+peak RSS of the child (MiB) and its growth over the RSS after imports, events, change points
+in the series, regular samples, the JSON's size (MiB) and the seconds to write it as
+``swarmmap run --out`` does (:func:`swarmmap.experiment.write_json`).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import resource
+import subprocess
+import sys
+import tempfile
+import time
+
+PERIOD_S = 420.0
+PERIODS = 5000
+
+
+def _rss_mib() -> float:
+    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024  # Linux: KiB
+
+
+def child(fraction: float, sample_dt: float | None) -> dict:
+    from swarmmap.config import load_config
+    from swarmmap.experiment import RunSpec, run, write_json
+
+    overrides = () if sample_dt is None else (f"run.sample_dt_s={sample_dt!r}",)
+    config = load_config(overrides=overrides)
+    spec = RunSpec(
+        backend="event",
+        comm="local",
+        arena="big",
+        n_robots=15,
+        period_s=PERIOD_S,
+        duration_s=PERIODS * PERIOD_S * fraction,
+        seed=20260101,
+        overrides=overrides,
+    )
+    base = _rss_mib()
+    t0 = time.perf_counter()
+    result = run(spec, config)
+    wall = time.perf_counter() - t0
+    rss_run = _rss_mib()
+    with tempfile.TemporaryDirectory() as tmp:  # as `swarmmap run --out` writes it
+        path = os.path.join(tmp, "r.json")
+        t0 = time.perf_counter()
+        write_json(path, result)
+        write_s = time.perf_counter() - t0
+        size = os.path.getsize(path)
+    return {
+        "fraction": fraction,
+        "duration_s": spec.duration_s,
+        "wall_s": wall,
+        "rss_base_mib": base,
+        "rss_run_mib": rss_run,
+        "rss_peak_mib": _rss_mib(),
+        "write_s": write_s,
+        "n_events": result["n_events"],
+        "change_points": len(result["series"]["time_s"]),
+        "samples": len(result["samples"]["correct"]),
+        "json_mib": size / 2**20,
+        "mean_correct": result["mean_correct"],
+        "mean_incorrect": result["mean_incorrect"],
+    }
+
+
+def main() -> None:
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--fractions", type=float, nargs="+", default=[0.01, 0.1, 1.0])
+    p.add_argument("--sample-dt", type=float, default=None, help="run.sample_dt_s [s]")
+    p.add_argument("--child", type=float, help=argparse.SUPPRESS)
+    args = p.parse_args()
+    if args.child is not None:
+        print(json.dumps(child(args.child, args.sample_dt)))
+        return
+    print(
+        f"event backend, big arena, 15 robots, local, P = {PERIOD_S:g} s, "
+        f"{PERIODS} P = {PERIODS * PERIOD_S:g} s; sample_dt_s = {args.sample_dt or 1.0:g}"
+    )
+    head = (
+        f"{'fraction':>8} {'sim s':>9} {'wall s':>7} {'sim/wall':>8} {'RSS MiB':>7} "
+        f"{'growth':>6} {'events':>9} {'changes':>8} {'samples':>8} {'JSON MiB':>8} {'write s':>7}"
+    )
+    print(head)
+    for f in args.fractions:
+        cmd = [sys.executable, __file__, "--child", repr(f)]
+        if args.sample_dt is not None:
+            cmd += ["--sample-dt", repr(args.sample_dt)]
+        r = json.loads(subprocess.run(cmd, check=True, capture_output=True, text=True).stdout)
+        print(
+            f"{f:>8g} {r['duration_s']:>9.3g} {r['wall_s']:>7.1f} "
+            f"{r['duration_s'] / r['wall_s']:>8.0f} {r['rss_peak_mib']:>7.0f} "
+            f"{r['rss_peak_mib'] - r['rss_base_mib']:>6.0f} {r['n_events']:>9d} "
+            f"{r['change_points']:>8d} {r['samples']:>8d} {r['json_mib']:>8.2f} "
+            f"{r['write_s']:>7.1f}",
+            flush=True,
+        )
+
+
+if __name__ == "__main__":
+    main()

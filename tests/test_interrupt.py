@@ -1,0 +1,261 @@
+"""The pipeline interrupted, killed and fed corrupt results (issue 7).
+
+A small profile (figures 4 and 7 from the analytic and event backends, 11 jobs) runs in a copy
+of the workflow (Snakefile, workflow/, config/) under a temporary folder, as ``make reproduce``
+runs it (the workflow profile: rerun-incomplete). The tests show:
+
+- SIGINT (Ctrl-C: the whole process group) or SIGKILL in the middle of the jobs, then a rerun,
+  gives tables byte-identical to an uninterrupted run, and no result file present at any
+  instant is half-written (each one passes :func:`swarmmap.results.read_result`);
+- after SIGKILL, Snakemake's lock stays and a plain rerun refuses to start: ``make reproduce``
+  removes a stale lock first (``python -m swarmmap.paths stale-lock``);
+- a truncated or hand-edited result is named in one line, moved aside and regenerated, and the
+  tables come out as before;
+- ``--cores 1`` and ``--cores 2`` give the same bytes;
+- :func:`swarmmap.experiment.rerun_command` reruns a result alone, byte for byte.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+from swarmmap.experiment import rerun_command
+from swarmmap.results import read_result
+from swarmmap.tables import analytic_results, read_table
+
+pytestmark = pytest.mark.workflow
+
+ROOT = Path(__file__).resolve().parents[1]
+BIN = Path(sys.executable).parent
+PROFILE = "interrupt"
+CONFIG = """\
+profile: interrupt
+seed: 11
+backends: [analytic, event]
+pipeline: {split_replicas: []}
+figures:
+  fig4: {small_robots: [2], big_robots: [3], runs: 2, duration_s: null,
+         analytic_variants: [as_printed]}
+  fig7: {robots: [2], periods_s: [50], changes: 20, runs: 1, analytic_variants: [as_printed]}
+"""
+RESULTS = f"results/{PROFILE}"
+TABLES = [f"{RESULTS}/tables/{f}{s}.csv" for f in ("fig4", "fig7") for s in ("", "_runs")]
+N_RESULTS = 7  # 5 event jobs, 2 analytic sweeps
+
+
+def workflow_copy(folder: Path) -> Path:
+    folder.mkdir(parents=True, exist_ok=True)
+    shutil.copy(ROOT / "Snakefile", folder)
+    for sub in ("workflow", "config"):
+        shutil.copytree(ROOT / sub, folder / sub, symlinks=True)
+    (folder / "config" / f"{PROFILE}.yaml").write_text(CONFIG)
+    return folder
+
+
+def snakemake_argv(*extra: str, cores: int = 2) -> list[str]:
+    # as the Makefile's reproduce: the workflow profile (rerun-incomplete), then the profile
+    return [
+        str(BIN / "snakemake"),
+        *TABLES,
+        "--workflow-profile",
+        "workflow/profiles/default",
+        "--cores",
+        str(cores),
+        *extra,
+        "--configfile",
+        f"config/{PROFILE}.yaml",
+    ]
+
+
+def snakemake(folder: Path, *extra: str, cores: int = 2) -> subprocess.CompletedProcess:
+    return subprocess.run(
+        snakemake_argv(*extra, cores=cores),
+        cwd=folder,
+        capture_output=True,
+        text=True,
+        timeout=600,
+    )
+
+
+def tables_of(folder: Path) -> dict[str, bytes]:
+    return {t: (folder / t).read_bytes() for t in TABLES}
+
+
+def result_files(folder: Path) -> list[Path]:
+    root = folder / RESULTS
+    return sorted(p for sub in ("runs", "analytic") for p in (root / sub).rglob("*.json"))
+
+
+def scan(folder: Path) -> int:
+    """Read back every result and table present now: none may be half-written."""
+    files = result_files(folder)
+    for path in files:
+        if path.parent.name == "analytic":
+            analytic_results(path)
+        else:
+            read_result(path)
+    for table in TABLES:
+        if (folder / table).exists():
+            read_table(folder / table)
+    return len(files)
+
+
+@pytest.fixture(scope="module")
+def baseline(tmp_path_factory):
+    folder = workflow_copy(tmp_path_factory.mktemp("baseline"))
+    done = snakemake(folder)
+    assert done.returncode == 0, done.stderr[-3000:]
+    assert scan(folder) == N_RESULTS
+    return folder, tables_of(folder)
+
+
+def interrupted(folder: Path, sig: int) -> tuple[int, int]:
+    """Start the pipeline, scan its results while it runs, send ``sig`` to its process group
+    once the first result is written; return (results at the signal, scans made)."""
+    proc = subprocess.Popen(
+        snakemake_argv(),
+        cwd=folder,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+        start_new_session=True,  # its own group: the signal reaches snakemake and its jobs
+    )
+    scans, at_signal = 0, 0
+    deadline = time.monotonic() + 300
+    try:
+        while time.monotonic() < deadline and proc.poll() is None:
+            present = scan(folder)
+            scans += 1
+            if present:
+                at_signal = present
+                os.killpg(proc.pid, sig)
+                break
+            time.sleep(0.05)
+        proc.wait(timeout=120)
+    finally:
+        if proc.poll() is None:
+            os.killpg(proc.pid, signal.SIGKILL)
+            proc.wait()
+    assert at_signal, "the pipeline ended before the first result was written"
+    return at_signal, scans
+
+
+def test_sigint_in_the_middle_then_rerun_gives_the_same_tables(baseline, tmp_path):
+    _, want = baseline
+    folder = workflow_copy(tmp_path / "sigint")
+    at_signal, _ = interrupted(folder, signal.SIGINT)
+    assert at_signal < N_RESULTS  # cut short in the middle of the jobs
+    scan(folder)  # what is left is whole
+    assert not list((folder / RESULTS).rglob(".*.tmp"))  # SIGINT: the writers cleaned up
+    again = snakemake(folder)
+    assert again.returncode == 0, again.stderr[-3000:]
+    assert tables_of(folder) == want
+
+
+def test_sigkill_in_the_middle_then_reproduce_recovers(baseline, tmp_path):
+    _, want = baseline
+    folder = workflow_copy(tmp_path / "sigkill")
+    at_signal, _ = interrupted(folder, signal.SIGKILL)
+    assert at_signal < N_RESULTS
+    scan(folder)  # written atomically: a killed writer leaves at most a hidden temp file
+    # Snakemake's lock stays after SIGKILL: a plain rerun refuses to start
+    locked = snakemake(folder)
+    assert locked.returncode != 0
+    assert "LockException" in locked.stdout + locked.stderr
+    # make reproduce: the lock is stale (no snakemake works there), so it unlocks, then resumes
+    stale = subprocess.run(
+        [sys.executable, "-m", "swarmmap.paths", "stale-lock"], cwd=folder, check=False
+    )
+    assert stale.returncode == 0
+    unlock = subprocess.run(
+        [str(BIN / "snakemake"), "--unlock", "--configfile", f"config/{PROFILE}.yaml"],
+        cwd=folder,
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert unlock.returncode == 0, unlock.stderr[-2000:]
+    again = snakemake(folder)
+    assert again.returncode == 0, again.stderr[-3000:]
+    assert tables_of(folder) == want
+    assert scan(folder) == N_RESULTS
+
+
+def test_no_stale_lock_while_snakemake_works(baseline):
+    folder, _ = baseline
+    assert not list((folder / ".snakemake" / "locks").glob("*.lock"))
+    check = subprocess.run([sys.executable, "-m", "swarmmap.paths", "stale-lock"], cwd=folder)
+    assert check.returncode == 1
+
+
+def test_corrupt_results_are_named_moved_aside_and_regenerated(baseline, tmp_path):
+    base, want = baseline
+    folder = tmp_path / "corrupt"
+    shutil.copytree(base, folder, symlinks=True)
+    runs = [p for p in result_files(folder) if p.parent.name != "analytic"]
+    truncated, edited = runs[0], runs[-1]
+    analytic = folder / RESULTS / "analytic" / "fig4.json"
+    originals = {p: p.read_bytes() for p in (truncated, edited, analytic)}
+    truncated.write_bytes(originals[truncated][: len(originals[truncated]) // 2])
+    data = json.loads(originals[edited])
+    data["mean_correct"] += 0.5  # a plausible number, but not what the series gives
+    edited.write_text(json.dumps(data, indent=1, sort_keys=True) + "\n")
+    analytic.write_bytes(originals[analytic][:-100])
+    again = snakemake(folder)
+    assert again.returncode == 0, again.stderr[-3000:]
+    named = [line for line in again.stderr.splitlines() if "corrupt result" in line]
+    assert len(named) == 3, again.stderr[-3000:]
+    for path in originals:
+        rel = str(path.relative_to(folder))
+        assert any(line.startswith(f"swarmmap: {rel}: corrupt result (") for line in named)
+        assert path.read_bytes() == originals[path]  # regenerated, byte for byte
+        assert Path(f"{path}.corrupt").exists()  # the bad copy kept for a look
+    assert "not JSON" in " ".join(named)
+    assert "mean_correct" in " ".join(named)
+    assert tables_of(folder) == want
+
+
+def test_one_and_two_cores_give_the_same_bytes(baseline, tmp_path):
+    base, want = baseline
+    folder = workflow_copy(tmp_path / "one-core")
+    done = snakemake(folder, cores=1)
+    assert done.returncode == 0, done.stderr[-3000:]
+    assert tables_of(folder) == want
+    for path in result_files(base):
+        assert (folder / path.relative_to(base)).read_bytes() == path.read_bytes()
+
+
+def test_rerun_command_reproduces_a_result_alone(baseline, tmp_path, monkeypatch):
+    base, _ = baseline
+    monkeypatch.chdir(base)  # the command names the run config as the pipeline does
+    config = f"{RESULTS}/config.event.yaml"
+    runs = [p for p in result_files(base) if p.parent.name != "analytic"]
+    batch = next(p for p in runs if read_result(p)["format"] == "swarmmap-batch/1")
+    single = next(p for p in runs if read_result(p)["format"] == "swarmmap-run/1")
+    env = {**os.environ, "PATH": f"{BIN}{os.pathsep}{os.environ.get('PATH', '')}"}
+    for path in (batch, single):
+        out = tmp_path / f"{path.stem}.json"
+        command = rerun_command(read_result(path), config, out=str(out))
+        assert command.startswith("swarmmap run --backend event ")
+        done = subprocess.run(
+            command, shell=True, cwd=base, env=env, capture_output=True, text=True, timeout=120
+        )
+        assert done.returncode == 0, done.stderr
+        assert out.read_bytes() == path.read_bytes()
+    # printed by a module command too, from the file alone
+    shown = subprocess.run(
+        [sys.executable, "-m", "swarmmap.experiment", "rerun", str(single), config],
+        cwd=base,
+        capture_output=True,
+        text=True,
+        check=True,
+    )
+    assert shown.stdout.strip() == rerun_command(read_result(single), config)
