@@ -214,11 +214,11 @@ def optimal_team(curves: Sequence[Row], tests: Sequence[Row]) -> Figure:
         mine = [t for t in tests if t["arena"] == arena and t["variant"] == _first_variant(sel)]
         if mine:
             text = "\n".join(
-                f"$N_r$={t['n_robots']} vs {t['n_opt']}: MW p={_p(t['mannwhitney_p'])}, "
-                f"Welch p={_p(t['welch_p'])}"
+                f"$N_r$={t['n_robots']} vs {t['n_opt']}: Mann-Whitney p{_p(t['mannwhitney_p'])}, "
+                f"Welch p{_p(t['welch_p'])}"
                 for t in mine
             )
-            ax.text(0.98, 0.03, text, transform=ax.transAxes, va="bottom", ha="right", fontsize=5.5)
+            ax.text(0.5, -0.27, text, transform=ax.transAxes, va="top", ha="center", fontsize=6)
         ax.set_xscale("log")
         ax.set_xlabel("number of robots $N_r$")
         ax.set_ylabel("mean learning time $T$ [s]")
@@ -243,7 +243,7 @@ def _first_variant(rows: Sequence[Row]) -> str | None:
 def _p(p: float | None) -> str:
     if p is None or not math.isfinite(p):
         return "-"
-    return f"{p:.2g}" if p >= 1e-4 else "<1e-4"
+    return f"={p:.2g}" if p >= 1e-4 else "<1e-4"
 
 
 BEYOND_FIGURES = {"boundaries": boundaries, "optimal_team": optimal_team}
