@@ -489,7 +489,7 @@ def _event_overlay(
     """
     from swarmmap.events.zones import zone_rates
 
-    spec = RunSpec("event", FIGURE_COMM[arena], arena, 1, duration_s=1.0)
+    spec = RunSpec("event", FIGURE_COMM[arena], arena, 1, duration_s=1.0)  # type: ignore[arg-type]
 
     def overlay_of(p_rates, weights, per_step):
         out: dict[str, Any] = {"model": {"rates": dict(p_rates)}}
@@ -510,7 +510,7 @@ def _event_overlay(
             return str(exc)
         return None
 
-    candidates = []
+    candidates: list[tuple[dict[str, Any], Sequence[float] | None, str]] = []
     if shares is not None and "p_s" in rates:
         mean_density = float(np.mean(_density(config, arena, shares)[_usable(config, arena)]))
         scaled = {**rates, "p_s": min(1.0, rates["p_s"] / mean_density)}
@@ -526,7 +526,7 @@ def _event_overlay(
     if crossings is not None:
         candidates.append((overlay_of(rates, None, crossings), None, "the crossings per step"))
     candidates.append((overlay_of(rates, None, None), None, "the rates alone"))
-    tried = []
+    tried: list[str] = []
     for overlay, weights, what in candidates:
         why = refusal(overlay, weights)
         if why is None:
@@ -804,7 +804,7 @@ def write_calibrated_tables(
     plan_dict: Mapping[str, Any],
     config: Mapping[str, Any],
     rates_path: str | Path,
-    run_files: Sequence[str],
+    run_files: Sequence[str | Path],
     burn_in_periods: float,
     table_path: str | Path,
     runs_path: str | Path,
@@ -981,13 +981,13 @@ def summary_html(
         "<th>points left out (censored runs)</th></tr>",
     ]
     groups: dict[tuple, list[float]] = {}
-    for r in summary:
-        key = (r["figure"], r["arena"], r["backend"], r["variant"])
+    for row in summary:
+        key = (row["figure"], row["arena"], row["backend"], row["variant"])
         groups.setdefault(key, [])
-        if r["rel_error"] is not None:
-            groups[key].append(float(r["rel_error"]))
-    left_out = dict(left_out or {})
-    for key in left_out:
+        if row["rel_error"] is not None:
+            groups[key].append(float(row["rel_error"]))
+    left_counts = dict(left_out or {})
+    for key in left_counts:
         groups.setdefault(key, [])
     for key, v in groups.items():
         med = float(np.median(v)) if v else None
@@ -997,7 +997,7 @@ def summary_html(
             "<tr>"
             + "".join(f"<td>{k}</td>" for k in key)
             + f"<td>{len(v)}</td><td>{_cell(med, '+.0%')}</td><td>{_cell(mabs, '.0%')}</td>"
-            f"<td>{_cell(big, '.0%')}</td><td>{left_out.get(key, 0)}</td></tr>"
+            f"<td>{_cell(big, '.0%')}</td><td>{left_counts.get(key, 0)}</td></tr>"
         )
     if not groups:
         out.append('<tr><td colspan="9">no point with a sensor-backend mean</td></tr>')

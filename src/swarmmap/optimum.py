@@ -303,8 +303,8 @@ def optimum_tables(
         test_rows += rows
         opts = {c[1] for c in curves.values()}
         best = min(times, key=lambda n: float(np.mean(times[n][0])))
-        for n, (t, cens) in times.items():
-            lo, hi = _ci(t)
+        for n, (t_n, cens) in times.items():
+            lo, hi = _ci(t_n)
             curve_rows.append(
                 {
                     "figure": "optimal_team",
@@ -313,11 +313,11 @@ def optimum_tables(
                     "backend": "event",
                     "variant": "default",
                     "n_robots": n,
-                    "mean_s": float(np.mean(t)),
-                    "std_s": float(np.std(t, ddof=1)) if len(t) > 1 else None,
+                    "mean_s": float(np.mean(t_n)),
+                    "std_s": float(np.std(t_n, ddof=1)) if len(t_n) > 1 else None,
                     "ci_low": lo,
                     "ci_high": hi,
-                    "n_runs": len(t),
+                    "n_runs": len(t_n),
                     "n_censored": cens,
                     "optimum": n in opts,
                     "event_best": n == best,

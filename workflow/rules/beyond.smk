@@ -17,6 +17,8 @@ rule calibration_measure:
         cal_path("runs", "sensor", "{mkey}.json"),
     log:
         LAYOUT.log("calibration", "sensor", "{mkey}"),
+    benchmark:
+        LAYOUT.benchmark("calibration", "sensor", "{mkey}")
     conda:
         "../envs/swarmmap.yaml"
     params:
@@ -38,6 +40,8 @@ rule calibration_rates:
         ),
     log:
         LAYOUT.log("calibration", "rates"),
+    benchmark:
+        LAYOUT.benchmark("calibration", "rates")
     conda:
         "../envs/swarmmap.yaml"
     params:
@@ -56,6 +60,8 @@ rule calibration_figure:
         results=directory(cal_path("runs", "event", "{figure}")),
     log:
         LAYOUT.log("calibration", "{figure}"),
+    benchmark:
+        LAYOUT.benchmark("calibration", "{figure}")
     conda:
         "../envs/swarmmap.yaml"
     threads: 2
@@ -82,6 +88,8 @@ rule calibration_summary:
         ),
     log:
         LAYOUT.log("calibration", "summary"),
+    benchmark:
+        LAYOUT.benchmark("calibration", "summary")
     conda:
         "../envs/swarmmap.yaml"
     script:
@@ -94,6 +102,8 @@ rule boundaries_table:
         edges=f"{BEYOND_ROOT}/tables/boundaries_edges.csv",
     log:
         LAYOUT.log("beyond", "boundaries_table"),
+    benchmark:
+        LAYOUT.benchmark("beyond", "boundaries_table")
     conda:
         "../envs/swarmmap.yaml"
     threads: 2
@@ -116,6 +126,8 @@ rule boundaries:
         pdf=LAYOUT.figure("boundaries", "pdf"),
     log:
         LAYOUT.log("figures", "boundaries"),
+    benchmark:
+        LAYOUT.benchmark("figures", "boundaries")
     conda:
         "../envs/swarmmap.yaml"
     params:
@@ -131,6 +143,8 @@ rule optimal_team_table:
         tests=f"{BEYOND_ROOT}/tables/optimal_team_tests.csv",
     log:
         LAYOUT.log("beyond", "optimal_team_table"),
+    benchmark:
+        LAYOUT.benchmark("beyond", "optimal_team_table")
     conda:
         "../envs/swarmmap.yaml"
     threads: 2
@@ -154,6 +168,8 @@ rule optimal_team:
         pdf=LAYOUT.figure("optimal_team", "pdf"),
     log:
         LAYOUT.log("figures", "optimal_team"),
+    benchmark:
+        LAYOUT.benchmark("figures", "optimal_team")
     conda:
         "../envs/swarmmap.yaml"
     script:
@@ -170,6 +186,8 @@ rule sensitivity:
         ),
     log:
         LAYOUT.log("beyond", "sensitivity"),
+    benchmark:
+        LAYOUT.benchmark("beyond", "sensitivity")
     conda:
         "../envs/swarmmap.yaml"
     params:
