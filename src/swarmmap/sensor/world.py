@@ -23,7 +23,7 @@ import pymunk
 import pymunk.batch as batch
 from numpy.typing import NDArray
 
-from swarmmap.errors import SwarmmapError
+from swarmmap.errors import ConfigError, SwarmmapError
 from swarmmap.geometry import Arena
 from swarmmap.sensor.params import SensorParams
 
@@ -61,6 +61,17 @@ def random_poses(
     """
     gap = 0.005
     half = arena.radius_m - radius_m - gap
+    # Random sequential placement jams near 55 % cover; refuse beyond half the floor at once
+    # (1000 robots in the small arena searched for minutes before giving up).
+    floor = math.pi * half**2 if arena.shape == "round" else (2 * half) ** 2
+    most = int(0.5 * floor / (math.pi * (radius_m + gap / 2) ** 2))
+    if n > most:
+        raise ConfigError(
+            "--robots",
+            n,
+            f"at most {most} in the {arena.name} arena for the sensor backend (robots placed "
+            "at random without overlap cover at most half the floor)",
+        )
     poses = np.zeros((n, 3))
     placed = 0
     tries = 0
