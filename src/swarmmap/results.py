@@ -41,9 +41,55 @@ class CorruptResultError(SwarmmapError):
 
 
 @cache
-def _validator() -> Draft202012Validator:
+def _validator(kind: str | None = None) -> Draft202012Validator:
+    """The result schema; for a known ``format`` only its branch, so that an error names the
+    failing field rather than "not valid under any of the given schemas"."""
     text = (resources.files("swarmmap") / "data" / "result.schema.yaml").read_text()
-    return Draft202012Validator(yaml.safe_load(text))
+    schema = yaml.safe_load(text)
+    if kind is not None:
+        schema = {k: v for k, v in schema.items() if k != "oneOf"} | {"$ref": f"#/$defs/{kind}"}
+    return Draft202012Validator(schema)
+
+
+_KINDS = {"swarmmap-run/1": "run", "swarmmap-batch/1": "batch"}
+
+
+_ARRAYS = (("series", "time_s"), ("series", "correct"), ("series", "incorrect"))
+_ARRAYS += (("samples", "correct"), ("samples", "incorrect"))
+
+
+def _schema_view(result: Any) -> Any:
+    """``result`` with its long arrays cut to their first item for the schema: jsonschema
+    checks an item in ~10 us, and a paper-length run holds 2e6 (they are checked apart,
+    :func:`_check_arrays`)."""
+
+    def cut(run: Any) -> Any:
+        if not isinstance(run, dict):
+            return run
+        run = dict(run)
+        for part, key in _ARRAYS:
+            if isinstance(run.get(part), dict) and isinstance(run[part].get(key), list):
+                run[part] = {**run[part], key: run[part][key][:1]}
+        return run
+
+    if isinstance(result, dict) and isinstance(result.get("runs"), list):
+        return {**result, "runs": [cut(r) for r in result["runs"]]}
+    return cut(result)
+
+
+def _check_arrays(run: Mapping[str, Any]) -> str | None:
+    """The schema's item types for the long arrays: counts are integers >= 0, times numbers."""
+    for part, key in _ARRAYS:
+        values = run[part][key]
+        if key == "time_s":
+            ok = all(type(x) in (int, float) and x >= 0 for x in values)
+            what = "numbers >= 0"
+        else:
+            ok = all(type(x) is int and x >= 0 for x in values)
+            what = "integers >= 0"
+        if not ok:
+            return f"schema: {part}/{key}: not all {what}"
+    return None
 
 
 def _check_run(run: Mapping[str, Any]) -> str | None:
@@ -113,11 +159,18 @@ def _check_derived(run: Mapping[str, Any]) -> str | None:
 
 def check_result(result: Any, expected_spec: Mapping[str, Any] | None = None) -> str | None:
     """The first problem with a parsed result, or None if it can be trusted."""
-    errors = sorted(_validator().iter_errors(result), key=lambda e: len(e.absolute_path))
+    kind = _KINDS.get(result.get("format")) if isinstance(result, dict) else None
+    errors = sorted(
+        _validator(kind).iter_errors(_schema_view(result)), key=lambda e: len(e.absolute_path)
+    )
     if errors:
         where = "/".join(str(p) for p in errors[0].absolute_path) or "top level"
         return f"schema: {where}: {errors[0].message[:120]}"
     runs = result["runs"] if result["format"] == "swarmmap-batch/1" else [result]
+    for k, run in enumerate(runs):
+        problem = _check_arrays(run)
+        if problem:
+            return problem if len(runs) == 1 else f"run {k}: {problem}"
     for k, run in enumerate(runs):
         problem = _check_run(run)
         if problem:
