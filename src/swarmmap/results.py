@@ -54,8 +54,13 @@ def _validator(kind: str | None = None) -> Draft202012Validator:
 _KINDS = {"swarmmap-run/1": "run", "swarmmap-batch/1": "batch"}
 
 
-_ARRAYS = (("series", "time_s"), ("series", "correct"), ("series", "incorrect"))
-_ARRAYS += (("samples", "correct"), ("samples", "incorrect"))
+_ARRAYS: tuple[tuple[str, str], ...] = (
+    ("series", "time_s"),
+    ("series", "correct"),
+    ("series", "incorrect"),
+    ("samples", "correct"),
+    ("samples", "incorrect"),
+)
 
 
 def _schema_view(result: Any) -> Any:
@@ -159,7 +164,7 @@ def _check_derived(run: Mapping[str, Any]) -> str | None:
 
 def check_result(result: Any, expected_spec: Mapping[str, Any] | None = None) -> str | None:
     """The first problem with a parsed result, or None if it can be trusted."""
-    kind = _KINDS.get(result.get("format")) if isinstance(result, dict) else None
+    kind = _KINDS.get(str(result.get("format"))) if isinstance(result, dict) else None
     errors = sorted(
         _validator(kind).iter_errors(_schema_view(result)), key=lambda e: len(e.absolute_path)
     )
