@@ -520,6 +520,46 @@ def test_progress_callback_does_not_change_the_run(config):
     assert 590.0 < seen[-1] <= 600.0
 
 
+@pytest.mark.sensor
+@pytest.mark.parametrize(
+    "extra",
+    [
+        ["--comm", "local", "--arena", "big", "--robots", "1", "--duration", "3"],
+        ["--comm", "local", "--arena", "small", "--robots", "2", "--objects", "0"],
+        [
+            "--comm",
+            "local",
+            "--arena",
+            "small",
+            "--robots",
+            "3",
+            "--period",
+            "0.01",
+            "--duration",
+            "1",
+        ],
+        ["--comm", "global", "--arena", "square", "--robots", "50", "--duration", "1"],
+        ["--comm", "local", "--arena", "big", "--robots", "50", "--duration", "1"],
+        ["--comm", "local", "--arena", "small", "--robots", "2", "--duration", "1e-9"],
+    ],
+)
+def test_sensor_backend_extremes(extra, tmp_path, capsys):
+    pytest.importorskip("pymunk")
+    r = _run_ok(["run", "--backend", "sensor", *extra], tmp_path, capsys)
+    assert r["spec"]["backend"] == "sensor"
+
+
+@pytest.mark.sensor
+def test_sensor_backend_refuses_more_robots_than_fit(tmp_path, capsys):
+    pytest.importorskip("pymunk")
+    argv = ["run", "--backend", "sensor", "--comm", "local", "--arena", "small", "--duration", "1"]
+    start = time.perf_counter()
+    field, err = _refused([*argv, "--robots", "1000"], capsys, tmp_path)
+    assert field == "--robots"
+    assert "at most 121" in err
+    assert time.perf_counter() - start < ALARM_S
+
+
 # ------------------------------------------------------------------ real processes
 
 

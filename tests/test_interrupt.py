@@ -1,6 +1,6 @@
 """The pipeline interrupted, killed and fed corrupt results (issue 7).
 
-A small profile (figures 4 and 7 from the analytic and event backends, 11 jobs) runs in a copy
+A small profile (figures 4 and 7 from the analytic and event backends, 9 jobs) runs in a copy
 of the workflow (Snakefile, workflow/, config/) under a temporary folder, as ``make reproduce``
 runs it (the workflow profile: rerun-incomplete). The tests show:
 
@@ -43,13 +43,13 @@ seed: 11
 backends: [analytic, event]
 pipeline: {split_replicas: []}
 figures:
-  fig4: {small_robots: [2], big_robots: [3], runs: 2, duration_s: null,
+  fig4: {small_robots: [2], big_robots: [3], runs: 2, duration_s: null, ideal: false,
          analytic_variants: [as_printed]}
   fig7: {robots: [2], periods_s: [50], changes: 20, runs: 1, analytic_variants: [as_printed]}
 """
 RESULTS = f"results/{PROFILE}"
 TABLES = [f"{RESULTS}/tables/{f}{s}.csv" for f in ("fig4", "fig7") for s in ("", "_runs")]
-N_RESULTS = 7  # 5 event jobs, 2 analytic sweeps
+N_RESULTS = 5  # 3 event jobs, 2 analytic sweeps
 
 
 def workflow_copy(folder: Path) -> Path:
