@@ -13,7 +13,6 @@ import argparse
 import sys
 from typing import Any
 
-from swarmmap.analytic import VARIANTS, model_result
 from swarmmap.cli.common import add_world_flags, config_from_args, nonnegative_int, positive_float
 from swarmmap.errors import ConfigError
 from swarmmap.experiment import RunSpec, dumps, object_phases
@@ -31,7 +30,6 @@ def add_parser(sub: Any) -> None:
     add_world_flags(p)
     p.add_argument(
         "--variant",
-        choices=VARIANTS,
         default="as_printed",
         help="as_printed (default): the equations as printed; consistent: a probability model "
         "of the simulated process; unnormalised (local only): eq. (1) without its normalisation",
@@ -60,6 +58,12 @@ def add_parser(sub: Any) -> None:
 
 
 def main(args: argparse.Namespace) -> int:
+    # Imported here, not at the top: scipy.signal is ~0.6 s of every swarmmap command's start
+    # (each pipeline job is one), and only this command needs it.
+    from swarmmap import analytic
+
+    if args.variant not in analytic.VARIANTS:
+        raise ConfigError("--variant", args.variant, "one of " + ", ".join(analytic.VARIANTS))
     config = config_from_args(args)
     phases = None
     if args.series:
@@ -77,7 +81,7 @@ def main(args: argparse.Namespace) -> int:
             overrides=tuple(args.overrides),
         )
         phases = object_phases(spec, config)
-    out = model_result(
+    out = analytic.model_result(
         config,
         comm=args.comm,
         arena=args.arena,
