@@ -127,6 +127,8 @@ def interrupted(folder: Path, sig: int) -> tuple[int, int]:
         stdout=subprocess.DEVNULL,
         stderr=subprocess.DEVNULL,
         start_new_session=True,  # its own group: the signal reaches snakemake and its jobs
+        # as from a terminal: a shell's background job would inherit SIGINT ignored
+        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),
     )
     scans, at_signal = 0, 0
     deadline = time.monotonic() + 300
@@ -145,6 +147,8 @@ def interrupted(folder: Path, sig: int) -> tuple[int, int]:
             os.killpg(proc.pid, signal.SIGKILL)
             proc.wait()
     assert at_signal, "the pipeline ended before the first result was written"
+    assert proc.returncode != 0  # stopped by the signal, not finished
+    assert scan(folder) < N_RESULTS
     return at_signal, scans
 
 
