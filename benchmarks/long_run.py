@@ -9,7 +9,8 @@ run's length beyond what the result itself holds (its change points and samples)
     .venv/bin/python benchmarks/long_run.py --fractions 1   # the paper-length run alone
     .venv/bin/python benchmarks/long_run.py --sample-dt 1050  # as the pipeline records it
 
-Prints one row per length: simulated seconds, wall seconds, simulated seconds per wall second,
+Prints one row per length: simulated seconds, wall and CPU seconds of the run (the machine may
+be shared: CPU time is the steadier one), simulated seconds per CPU second,
 peak RSS of the child (MiB) and its growth over the RSS after imports, events, change points
 in the series, regular samples, the JSON's size (MiB) and the seconds to write it as
 ``swarmmap run --out`` does (:func:`swarmmap.experiment.write_json`).
@@ -51,9 +52,9 @@ def child(fraction: float, sample_dt: float | None) -> dict:
         overrides=overrides,
     )
     base = _rss_mib()
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     result = run(spec, config)
-    wall = time.perf_counter() - t0
+    wall, cpu = time.perf_counter() - t0, time.process_time() - c0
     rss_run = _rss_mib()
     with tempfile.TemporaryDirectory() as tmp:  # as `swarmmap run --out` writes it
         path = os.path.join(tmp, "r.json")
@@ -65,6 +66,7 @@ def child(fraction: float, sample_dt: float | None) -> dict:
         "fraction": fraction,
         "duration_s": spec.duration_s,
         "wall_s": wall,
+        "cpu_s": cpu,
         "rss_base_mib": base,
         "rss_run_mib": rss_run,
         "rss_peak_mib": _rss_mib(),
@@ -92,7 +94,7 @@ def main() -> None:
         f"{PERIODS} P = {PERIODS * PERIOD_S:g} s; sample_dt_s = {args.sample_dt or 1.0:g}"
     )
     head = (
-        f"{'fraction':>8} {'sim s':>9} {'wall s':>7} {'sim/wall':>8} {'RSS MiB':>7} "
+        f"{'fraction':>8} {'sim s':>9} {'wall s':>7} {'CPU s':>7} {'sim/CPU':>8} {'RSS MiB':>7} "
         f"{'growth':>6} {'events':>9} {'changes':>8} {'samples':>8} {'JSON MiB':>8} {'write s':>7}"
     )
     print(head)
@@ -102,8 +104,8 @@ def main() -> None:
             cmd += ["--sample-dt", repr(args.sample_dt)]
         r = json.loads(subprocess.run(cmd, check=True, capture_output=True, text=True).stdout)
         print(
-            f"{f:>8g} {r['duration_s']:>9.3g} {r['wall_s']:>7.1f} "
-            f"{r['duration_s'] / r['wall_s']:>8.0f} {r['rss_peak_mib']:>7.0f} "
+            f"{f:>8g} {r['duration_s']:>9.3g} {r['wall_s']:>7.1f} {r['cpu_s']:>7.1f} "
+            f"{r['duration_s'] / r['cpu_s']:>8.0f} {r['rss_peak_mib']:>7.0f} "
             f"{r['rss_peak_mib'] - r['rss_base_mib']:>6.0f} {r['n_events']:>9d} "
             f"{r['change_points']:>8d} {r['samples']:>8d} {r['json_mib']:>8.2f} "
             f"{r['write_s']:>7.1f}",
