@@ -8,6 +8,7 @@ run's length beyond what the result itself holds (its change points and samples)
     .venv/bin/python benchmarks/long_run.py                 # 1 %, 10 % and 100 % of 5000 P
     .venv/bin/python benchmarks/long_run.py --fractions 1   # the paper-length run alone
     .venv/bin/python benchmarks/long_run.py --sample-dt 1050  # as the pipeline records it
+    .venv/bin/python benchmarks/long_run.py --figure5-series 20  # figure 5's series, estimated
 
 Prints one row per length: simulated seconds, wall and CPU seconds of the run (the machine may
 be shared: CPU time is the steadier one), simulated seconds per CPU second,
@@ -80,12 +81,47 @@ def child(fraction: float, sample_dt: float | None) -> dict:
     }
 
 
+def figure5_series(periods: float) -> None:
+    """Estimate the change points and series JSON of figure 5 top at the paper's protocol
+    (every point, 3 runs of 5000 P) from one run of ``periods`` P per point."""
+    from swarmmap.config import load_config
+    from swarmmap.experiment import RunSpec, run
+
+    config = load_config()
+    points = total_bytes = 0.0
+    per_period = []
+    grid = (("small", (1, 3, 5), range(8, 121, 8)), ("big", (5, 10, 15), range(28, 421, 28)))
+    for arena, robots, range_p in grid:
+        for n in robots:
+            for p in range_p:
+                spec = RunSpec("event", "local", arena, n, None, float(p), periods * p, seed=1)
+                series = run(spec, config)["series"]
+                k = len(series["time_s"]) / periods
+                per_period.append(k)
+                points += 3 * PERIODS * k
+                total_bytes += 3 * PERIODS / periods * len(json.dumps(series, indent=1))
+    print(
+        f"figure 5 top, {len(per_period)} points x 3 runs of {PERIODS} P: {points:.3g} change "
+        f"points ({min(per_period):.1f} to {max(per_period):.1f} a period), "
+        f"{total_bytes / 2**30:.2f} GiB of series JSON"
+    )
+
+
 def main() -> None:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--fractions", type=float, nargs="+", default=[0.01, 0.1, 1.0])
     p.add_argument("--sample-dt", type=float, default=None, help="run.sample_dt_s [s]")
+    p.add_argument(
+        "--figure5-series",
+        type=float,
+        metavar="PERIODS",
+        help="instead: estimate figure 5's series size from runs of PERIODS periods",
+    )
     p.add_argument("--child", type=float, help=argparse.SUPPRESS)
     args = p.parse_args()
+    if args.figure5_series is not None:
+        figure5_series(args.figure5_series)
+        return
     if args.child is not None:
         print(json.dumps(child(args.child, args.sample_dt)))
         return
