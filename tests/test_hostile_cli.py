@@ -641,4 +641,7 @@ def test_sigint_while_writing_leaves_the_old_file_or_none(tmp_path):
         seen.add(p.returncode)
         assert out.read_bytes() == good  # same spec, same bytes, or the old file intact
         assert files_in(tmp_path) == ["r.json"]
-    assert seen <= {0, 130}
+    # 0: finished first; 130: interrupted inside main(); -SIGINT: the signal landed while the
+    # interpreter was still importing the package, before main() could handle it (a loaded
+    # machine stretches that window past 1 s). In every case the file is the old one.
+    assert seen <= {0, 130, -signal.SIGINT}

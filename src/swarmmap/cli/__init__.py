@@ -35,8 +35,11 @@ def build_parser() -> Parser:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point; returns the exit status (0 ok, 2 bad input)."""
-    parser = build_parser()
-    args = parser.parse_args(argv)
+    try:
+        args = build_parser().parse_args(argv)
+    except KeyboardInterrupt:  # interrupted while the subcommands' modules were importing
+        print("swarmmap: interrupted", file=sys.stderr)
+        return 130
     try:
         return int(args.handler(args))
     except SwarmmapError as exc:
