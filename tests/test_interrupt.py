@@ -109,53 +109,60 @@ def scan(folder: Path) -> int:
     return len(files)
 
 
-@pytest.fixture(scope="module")
-def baseline(tmp_path_factory):
-    folder = workflow_copy(tmp_path_factory.mktemp("baseline"))
-    done = snakemake(folder)
-    assert done.returncode == 0, done.stderr[-3000:]
-    assert scan(folder) == N_RESULTS
-    return folder, tables_of(folder)
+def watched(folder: Path, sig: int | None = None) -> tuple[int, int, int]:
+    """Run the pipeline while reading back every result and table present every 50 ms; with
+    ``sig``, send it to the pipeline's process group once the first result is written.
 
-
-def interrupted(folder: Path, sig: int) -> tuple[int, int]:
-    """Start the pipeline, scan its results while it runs, send ``sig`` to its process group
-    once the first result is written; return (results at the signal, scans made)."""
+    Returns (results when signalled, scans, files read in all scans).
+    """
     proc = subprocess.Popen(
         snakemake_argv(),
         cwd=folder,
         stdout=subprocess.DEVNULL,
-        stderr=subprocess.DEVNULL,
+        stderr=subprocess.PIPE,
+        text=True,
         start_new_session=True,  # its own group: the signal reaches snakemake and its jobs
         # as from a terminal: a shell's background job would inherit SIGINT ignored
         preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),
     )
-    scans, at_signal = 0, 0
+    scans = reads = at_signal = 0
     deadline = time.monotonic() + 300
     try:
         while time.monotonic() < deadline and proc.poll() is None:
             present = scan(folder)
-            scans += 1
-            if present:
+            scans, reads = scans + 1, reads + present
+            if sig is not None and present and not at_signal:
                 at_signal = present
                 os.killpg(proc.pid, sig)
-                break
             time.sleep(0.05)
-        proc.wait(timeout=120)
+        _, err = proc.communicate(timeout=120)
     finally:
         if proc.poll() is None:
             os.killpg(proc.pid, signal.SIGKILL)
             proc.wait()
-    assert at_signal, "the pipeline ended before the first result was written"
-    assert proc.returncode != 0  # stopped by the signal, not finished
-    assert scan(folder) < N_RESULTS
-    return at_signal, scans
+    reads += scan(folder)
+    if sig is None:
+        assert proc.returncode == 0, err[-3000:]
+    else:
+        assert at_signal, "the pipeline ended before the first result was written"
+        assert proc.returncode != 0  # stopped by the signal, not finished
+        assert scan(folder) < N_RESULTS
+    return at_signal, scans, reads
+
+
+@pytest.fixture(scope="module")
+def baseline(tmp_path_factory):
+    folder = workflow_copy(tmp_path_factory.mktemp("baseline"))
+    _, scans, reads = watched(folder)
+    assert scan(folder) == N_RESULTS
+    print(f"uninterrupted run: {scans} scans read {reads} result files back, all whole")
+    return folder, tables_of(folder)
 
 
 def test_sigint_in_the_middle_then_rerun_gives_the_same_tables(baseline, tmp_path):
     _, want = baseline
     folder = workflow_copy(tmp_path / "sigint")
-    at_signal, _ = interrupted(folder, signal.SIGINT)
+    at_signal, _, _ = watched(folder, signal.SIGINT)
     assert at_signal < N_RESULTS  # cut short in the middle of the jobs
     scan(folder)  # what is left is whole
     assert not list((folder / RESULTS).rglob(".*.tmp"))  # SIGINT: the writers cleaned up
@@ -167,7 +174,7 @@ def test_sigint_in_the_middle_then_rerun_gives_the_same_tables(baseline, tmp_pat
 def test_sigkill_in_the_middle_then_reproduce_recovers(baseline, tmp_path):
     _, want = baseline
     folder = workflow_copy(tmp_path / "sigkill")
-    at_signal, _ = interrupted(folder, signal.SIGKILL)
+    at_signal, _, _ = watched(folder, signal.SIGKILL)
     assert at_signal < N_RESULTS
     scan(folder)  # written atomically: a killed writer leaves at most a hidden temp file
     # Snakemake's lock stays after SIGKILL: a plain rerun refuses to start
