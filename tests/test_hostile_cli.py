@@ -608,11 +608,27 @@ def _long_run(out: Path) -> subprocess.Popen:
     )
 
 
+def _wait_for_cpu(pid: int, cpu_s: float, timeout_s: float = 60.0) -> None:
+    """Wait until a process has used ``cpu_s`` of CPU (Linux /proc; else sleep 2 s): past its
+    imports (~0.7 s), simulating, however loaded the machine is."""
+    stat = Path(f"/proc/{pid}/stat")
+    if not stat.exists():
+        time.sleep(2.0)
+        return
+    tick = os.sysconf("SC_CLK_TCK")
+    deadline = time.monotonic() + timeout_s
+    while time.monotonic() < deadline:
+        fields = stat.read_text().rsplit(")", 1)[1].split()
+        if (int(fields[11]) + int(fields[12])) / tick >= cpu_s:  # utime + stime
+            return
+        time.sleep(0.05)
+
+
 @pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGKILL])
 def test_interrupted_run_leaves_no_result(sig, tmp_path):
     out = tmp_path / "r.json"
     p = _long_run(out)
-    time.sleep(2.0)  # imports done, simulating (the run takes minutes)
+    _wait_for_cpu(p.pid, 2.0)  # imports done, simulating (the run takes a minute of CPU)
     assert p.poll() is None
     os.kill(p.pid, sig)
     _, stderr = p.communicate(timeout=60)
