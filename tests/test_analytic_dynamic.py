@@ -240,3 +240,26 @@ def test_longer_periods_mean_more_correct(cfg):
     correct, incorrect = zip(*counts, strict=True)
     assert correct[0] < correct[1] < correct[2] < 4
     assert incorrect[0] > incorrect[1] > incorrect[2] > 0
+
+
+@pytest.mark.parametrize("arena", ["small", "big"])
+def test_one_robot_global_broadcast_forgetting_is_finite(arena):
+    """One robot, global comm, a round arena: held_forgetting's p(k) was 0/0 (NaN), which gave
+    mean_correct = N_s and every free zone wrong at any period (found by the issue-6 heatmap)."""
+    import warnings
+
+    cfg = load_config()
+    a = arena_from_config(arena, cfg)
+    pr = primitives(a, constants_from_config(cfg))
+    counts = []
+    for n in (1, 2):
+        with warnings.catch_warnings():
+            warnings.simplefilter("error", RuntimeWarning)
+            model = dynamic_model(
+                pr, a, "global", n, a.n_objects, 200.0 if arena == "small" else 420.0
+            )
+            counts.append(model.mean_counts())
+    (c1, i1), (c2, _) = counts
+    assert 0 < c1 < a.n_objects
+    assert 0 <= i1 < a.n_objects
+    assert c1 < c2

@@ -745,7 +745,11 @@ def held_forgetting(
         long = np.arange(max(horizon, 8 * math.ceil(model.period_s / dx)), dtype=float)
         crossed = -np.expm1(long * math.log1p(-a_z)) if a_z < 1 else (long > 0).astype(float)
         survive = (1.0 - quiet * crossed) ** n_robots
-        able = (1.0 - crossed) / (1.0 - quiet * crossed)
+        # p(k) as the docstring gives it; where 1 - sigma (1 - (1-a)^k) = 0 (one robot, quiet
+        # = 1, after a certain crossing) the held mass's weight is 0 too, and p = 1 (0/0 made
+        # p_bar NaN, hence mean_correct = N_s with every free zone wrong for one robot)
+        denom = 1.0 - quiet * crossed
+        able = np.divide(1.0 - crossed, denom, out=np.ones_like(crossed), where=denom > 0)
         weight = survive * model.theta(long * dx)
         p_bar = float(np.sum(weight * able) / np.sum(weight)) if weight.sum() > 0 else 1.0
         c = crossed[:horizon] if len(crossed) >= horizon else -np.expm1(k * math.log1p(-a_z))
