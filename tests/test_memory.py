@@ -112,7 +112,8 @@ ops = st.lists(
 def test_invariants(sequence):
     """w in {0} or [0.5, 99]; tau never decreases; known zones are within bounds.
 
-    Not [1, 99]: hearing a stale (w' = 1) entry about an unknown zone gives (0 + 1)/2 = 0.5.
+    Not [1, 99]: hearing a stale (w' = 1) entry about an unknown zone gives (0 + 1)/2 = 0.5
+    (and a told 0.5 would give 0.25; the told weights drawn here are >= 1).
     """
     m, other = Memory(8), Memory(8)
     t = 0
