@@ -8,10 +8,17 @@ import sys
 from typing import Any, NoReturn
 
 from swarmmap.config import load_config
-from swarmmap.experiment import COMMS
+from swarmmap.experiment import COMMS, RunSpec
 from swarmmap.geometry import ARENA_NAMES
 
-__all__ = ["Parser", "add_world_flags", "config_from_args", "positive_float", "positive_int"]
+__all__ = [
+    "Parser",
+    "add_world_flags",
+    "config_from_args",
+    "positive_float",
+    "positive_int",
+    "spec_from_args",
+]
 
 
 class Parser(argparse.ArgumentParser):
@@ -85,6 +92,25 @@ def add_world_flags(p: argparse.ArgumentParser) -> None:
         help="override a config key, e.g. --set model.p_s_scale=1.2 (repeatable)",
     )
     p.add_argument("--json", action="store_true", help="print one JSON object")
+
+
+def spec_from_args(args: Any, backend: str, **fields: Any) -> RunSpec:
+    """The run named by the world flags (add_world_flags) plus --seed, --duration and --set.
+
+    ``fields`` adds or replaces RunSpec fields (e.g. ``replica``, ``ideal``).
+    """
+    named: dict[str, Any] = {
+        "backend": backend,
+        "comm": args.comm,
+        "arena": args.arena,
+        "n_robots": args.robots,
+        "n_objects": args.objects,
+        "period_s": args.period,
+        "duration_s": args.duration,
+        "seed": args.seed,
+        "overrides": tuple(args.overrides),
+    }
+    return RunSpec(**(named | fields))
 
 
 def config_from_args(args: Any) -> dict[str, Any]:

@@ -13,9 +13,15 @@ import argparse
 import sys
 from typing import Any
 
-from swarmmap.cli.common import add_world_flags, config_from_args, nonnegative_int, positive_float
+from swarmmap.cli.common import (
+    add_world_flags,
+    config_from_args,
+    nonnegative_int,
+    positive_float,
+    spec_from_args,
+)
 from swarmmap.errors import ConfigError
-from swarmmap.experiment import RunSpec, dumps, object_phases
+from swarmmap.experiment import dumps, object_phases
 
 __all__ = ["add_parser", "main"]
 
@@ -69,18 +75,7 @@ def main(args: argparse.Namespace) -> int:
     if args.series:
         if args.period is None or args.duration is None:
             raise ConfigError("--series", True, "together with --period P and --duration S")
-        spec = RunSpec(
-            backend="event",
-            comm=args.comm,
-            arena=args.arena,
-            n_robots=args.robots,
-            n_objects=args.objects,
-            period_s=args.period,
-            duration_s=args.duration,
-            seed=args.seed,
-            overrides=tuple(args.overrides),
-        )
-        phases = object_phases(spec, config)
+        phases = object_phases(spec_from_args(args, "event"), config)
     out = analytic.model_result(
         config,
         comm=args.comm,

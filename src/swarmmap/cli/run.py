@@ -17,6 +17,7 @@ from swarmmap.cli.common import (
     nonnegative_int,
     positive_float,
     positive_int,
+    spec_from_args,
 )
 from swarmmap.errors import ConfigError
 from swarmmap.experiment import (
@@ -79,19 +80,7 @@ def _specs(args: argparse.Namespace) -> list[RunSpec]:
         raise ConfigError("--static", True, "either --static or --period, not both")
     if args.replica is not None and args.runs != 1:
         raise ConfigError("--replica", args.replica, "either --replica or --runs, not both")
-    base = RunSpec(
-        backend=args.backend,
-        comm=args.comm,
-        arena=args.arena,
-        n_robots=args.robots,
-        n_objects=args.objects,
-        period_s=args.period,
-        duration_s=args.duration,
-        seed=args.seed,
-        replica=args.replica or 0,
-        ideal=args.ideal,
-        overrides=tuple(args.overrides),
-    )
+    base = spec_from_args(args, args.backend, replica=args.replica or 0, ideal=args.ideal)
     if args.replica is not None:
         return [base]
     return [RunSpec(**{**base.__dict__, "replica": i}) for i in range(args.runs)]

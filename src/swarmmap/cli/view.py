@@ -20,9 +20,10 @@ from swarmmap.cli.common import (
     nonnegative_int,
     positive_float,
     positive_int,
+    spec_from_args,
 )
 from swarmmap.errors import ConfigError, SwarmmapError
-from swarmmap.experiment import RunSpec, scenario_for, seed_sequence
+from swarmmap.experiment import scenario_for, seed_sequence
 from swarmmap.scenario import Streams
 
 __all__ = ["add_parser", "main"]
@@ -58,18 +59,7 @@ def main(args: argparse.Namespace) -> int:
     if out.suffix.lower() not in SUFFIXES:
         raise ConfigError("--out", args.out, "a file name ending in .png or .gif")
     config = config_from_args(args)
-    spec = RunSpec(
-        backend="sensor",
-        comm=args.comm,
-        arena=args.arena,
-        n_robots=args.robots,
-        n_objects=args.objects,
-        period_s=args.period,
-        duration_s=args.duration,
-        seed=args.seed,
-        replica=args.replica,
-        overrides=tuple(args.overrides),
-    )
+    spec = spec_from_args(args, "sensor", replica=args.replica)
     scenario = scenario_for(spec, config)
     try:
         from swarmmap.sensor import Simulation
