@@ -9,6 +9,7 @@ import numpy as np
 from swarmmap.config import load_config
 from swarmmap.events import Simulation
 from swarmmap.events.draws import NEVER
+from swarmmap.events.kernels import ZF_INV
 from swarmmap.experiment import RunSpec, scenario_for, seed_sequence
 from swarmmap.scenario import Scenario, Streams
 
@@ -42,8 +43,7 @@ def freeze_crossings(sim: Simulation) -> None:
 
 def certain_crossings(sim: Simulation) -> None:
     """A lazy crossing of every zone in every step: settle(r, z, t) applies rule 2 at t."""
-    sim._inv[:] = 0.0
-    sim._inv_list = [0.0] * sim.n_zones
+    sim._zf[ZF_INV] = 0.0
 
 
 def free_zone(sim: Simulation) -> int:

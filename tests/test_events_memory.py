@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
@@ -13,17 +12,32 @@ N = 8
 
 ops = st.lists(
     st.tuples(
-        st.sampled_from(["see", "forget", "hear", "merge", "copy", "forget_where"]),
+        st.sampled_from(["see", "forget", "hear", "merge", "copy"]),
         st.integers(0, N - 1),
         st.sampled_from([1.0, 49.5, 99.0, 50.0, 0.5]),
         st.integers(0, 4),
-        st.lists(st.booleans(), min_size=N, max_size=N),
     ),
     max_size=50,
 )
 
 
-def _apply(m, other, op, z, w, t, mask):
+class PerfectReference(Memory):
+    """Memory with perfect learning, written out: rule 3 takes a newer told entry as told."""
+
+    __slots__ = ()
+
+    def hear(self, zone, w_told, tau_told):
+        if tau_told > self.tau[zone]:
+            self.w[zone], self.tau[zone] = w_told, tau_told
+            return True
+        return False
+
+    def merge(self, other):
+        pairs = zip(other.w, other.tau, strict=True)
+        return any([self.hear(z, w, t) for z, (w, t) in enumerate(pairs)])
+
+
+def _apply(m, other, op, z, w, t):
     if op == "see":
         m.see(z, t)
     elif op == "forget":
@@ -33,29 +47,27 @@ def _apply(m, other, op, z, w, t, mask):
     elif op == "merge":
         other.see(z, t)
         other.hear((z + 3) % N, w, t + 1)
-        m.merge(other)
+        return m.merge(other)
     elif op == "copy":
         other.forget(z, t)
         m.copy_from(other)
-    elif isinstance(m, ArrayMemory):
-        m.forget_where(np.array(mask), np.full(N, float(t)))
-    else:
-        for zz in range(N):
-            if mask[zz]:
-                m.forget(zz, float(t))
+    return None
 
 
 @settings(max_examples=150, deadline=None)
 @given(ops)
-def test_same_results_as_memory(sequence):
-    """Entry for entry, the same w, tau, threshold, known set and score as Memory."""
-    ref, ref_other = Memory(N), Memory(N)
-    arr, arr_other = ArrayMemory(N), ArrayMemory(N)
+@pytest.mark.parametrize(
+    ("reference", "memory"), [(Memory, ArrayMemory), (PerfectReference, PerfectMemory)]
+)
+def test_same_results_as_memory(reference, memory, sequence):
+    """Entry for entry, the same w, tau, threshold, known set, score and merge outcome as the
+    list memory (the compiled merge and known set included)."""
+    ref, ref_other = reference(N), reference(N)
+    arr, arr_other = memory(N), memory(N)
     t = 0
-    for op, z, w, dt, mask in sequence:
+    for op, z, w, dt in sequence:
         t += dt
-        _apply(ref, ref_other, op, z, w, t, mask)
-        _apply(arr, arr_other, op, z, w, t, mask)
+        assert _apply(ref, ref_other, op, z, w, t) == _apply(arr, arr_other, op, z, w, t)
         assert arr.w.tolist() == ref.w
         assert arr.tau.tolist() == ref.tau
         h_ref, h_arr = ref.threshold(), arr.threshold()
@@ -65,17 +77,6 @@ def test_same_results_as_memory(sequence):
         assert arr.known() == ref.known()
         assert arr.score([0, 3, 5]) == ref.score([0, 3, 5])
         assert arr.known_entries() == ref.known_entries()
-
-
-def test_forget_where_counts_changed_weights():
-    m = ArrayMemory(4)
-    m.see(0, 1)
-    m.see(1, 1)
-    m.forget(1, 2)  # already stale
-    changed = m.forget_where(np.array([True, True, True, False]), np.array([5.0, 6.0, 7.0, 8.0]))
-    assert changed == 1  # zone 0 only: zone 1 was already 1, zone 2 has w = 0
-    assert m.w.tolist() == [STALE, STALE, 0.0, 0.0]
-    assert m.tau.tolist() == [5.0, 6.0, 0.0, 0.0]
 
 
 def test_perfect_learning_takes_what_it_is_told():

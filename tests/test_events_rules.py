@@ -17,6 +17,7 @@ from _events_helpers import (
 )
 from swarmmap.environment import Objects
 from swarmmap.events import simulate
+from swarmmap.events.kernels import L_LEARNED
 from swarmmap.events.radio import resolve_global, resolve_local
 from swarmmap.events.simulation import RADIO
 from swarmmap.memory import SEEN, STALE, Memory
@@ -29,7 +30,7 @@ def test_sighting_is_rule_1_and_a_broadcast():
     sim.sight(1, z, 7)
     assert sim.workers[1].w[z] == SEEN
     assert sim.workers[1].tau[z] == 7.0
-    assert sim.known[1] == [z]
+    assert sim.known_zones(1) == [z]
     assert sim._pending == {1: [(z, SEEN, 7.0)]}
     assert sim.env.peek() == 7 + RADIO  # the step's broadcasts are resolved together
 
@@ -125,15 +126,15 @@ def test_meeting_exchanges_one_known_entry_each_way():
     freeze_crossings(sim)
     a, b = sim.workers
     a.see(3, 5.0)
-    sim.known[0] = [3]
+    sim.set_known_zones(0, [3])
     b.see(7, 6.0)
     b.forget(7, 8.0)
-    sim.known[1] = [7]
+    sim.set_known_zones(1, [7])
     sim.meet(0, 1, 10)
     assert (b.w[3], b.tau[3]) == (49.5, 5.0)  # rule 3: (0 + 99)/2
     assert (a.w[7], a.tau[7]) == (0.5, 8.0)  # (0 + 1)/2
-    assert sorted(sim.known[0]) == [3, 7]
-    assert sorted(sim.known[1]) == [3, 7]
+    assert sorted(sim.known_zones(0)) == [3, 7]
+    assert sorted(sim.known_zones(1)) == [3, 7]
     assert sim.n_meeting == 1
 
 
@@ -142,9 +143,9 @@ def test_meeting_hearing_takes_only_newer_news():
     freeze_crossings(sim)
     a, b = sim.workers
     a.see(3, 5.0)
-    sim.known[0] = [3]
+    sim.set_known_zones(0, [3])
     b.see(3, 9.0)  # b's news about zone 3 is newer than a's
-    sim.known[1] = [3]
+    sim.set_known_zones(1, [3])
     sim.meet(0, 1, 10)
     assert (b.w[3], b.tau[3]) == (SEEN, 9.0)
     assert (a.w[3], a.tau[3]) == (SEEN, 9.0)  # (99 + 99)/2, a takes b's newer tau
@@ -172,7 +173,8 @@ def test_database_meeting_merges_then_copies_back():
         m.see(1, 7.0)
         m.forget(1, 8.0)  # newer stale entry: averaged in
         m.see(2, 9.0)
-    sim.known[0], sim._learned[0] = [0, 1, 2], [2]  # w > 0; learned since the last visit
+    sim.set_known_zones(0, [0, 1, 2])  # w > 0
+    sim.set_known_zones(0, [2], L_LEARNED)  # learned since the last visit
     ref_db.merge(ref_worker)
     ref_worker.copy_from(ref_db)
     sim.visit_database(0, 10)
@@ -180,7 +182,8 @@ def test_database_meeting_merges_then_copies_back():
     assert db.tau.tolist() == ref_db.tau
     assert worker.w.tolist() == ref_worker.w
     assert worker.tau.tolist() == ref_worker.tau
-    assert sorted(sim.db_known) == sorted(sim.known[0]) == [0, 1, 2]
+    assert sorted(sim.db_known) == sorted(sim.known_zones(0)) == [0, 1, 2]
+    assert sim.known_zones(0, L_LEARNED) == []
     # the database's counts were recorded at the meeting's step
     c, i = db.score(sim.objects.zones)
     assert sim.trace.time_s[-1] == pytest.approx(10 * sim.step_s)

@@ -17,6 +17,7 @@ from scipy import stats
 
 from _events_helpers import free_zone, simulation
 from swarmmap.events.draws import inverse_rate
+from swarmmap.events.kernels import ZF_INV
 from swarmmap.memory import SEEN, STALE
 
 BASE, ACC = 100, 300
@@ -56,8 +57,7 @@ def _force_rate(sim, p):
     """Give every zone the lazy crossing probability p (an off-by-one shows at large p)."""
     if p is not None:
         sim._lazy_p = [p] * sim.n_zones
-        sim._inv[:] = inverse_rate(p)
-        sim._inv_list = [inverse_rate(p)] * sim.n_zones
+        sim._zf[ZF_INV] = inverse_rate(p)
 
 
 @pytest.mark.parametrize("mode", MODES)

@@ -4,9 +4,11 @@ A memory holds the paper's two matrices, weights w and time parameters tau, one 
 (flattened: see :mod:`swarmmap.geometry`). The three learning rules, the database's merge and the
 threshold H live here once; the event and sensor backends both call these methods unchanged.
 
-Entries are kept in Python lists, not numpy arrays: the simulators touch one entry per event,
-and a list write costs ~0.05 us against ~0.3 us for a numpy element (shared/notes). The
-whole-matrix operations (merge, threshold) are O(n_zones) loops over at most a few hundred zones.
+:class:`Memory` keeps its entries in Python lists: the sensor backend touches one entry per
+event, and a list write costs ~0.05 us against ~0.3 us for a numpy element (shared/notes). It is
+also the reference. :class:`ArrayMemory` holds them in numpy arrays for the event backend, whose
+compiled kernels apply the same rules to rows of one array (:func:`hear_entry`,
+:func:`merge_into`, :func:`known_where`); tests check every operation against :class:`Memory`.
 """
 
 from __future__ import annotations
@@ -14,9 +16,20 @@ from __future__ import annotations
 from collections.abc import Iterable, Sequence
 from typing import Final
 
+import numba
 import numpy as np
 
-__all__ = ["SEEN", "STALE", "ArrayMemory", "Memory", "PerfectMemory", "threshold"]
+__all__ = [
+    "SEEN",
+    "STALE",
+    "ArrayMemory",
+    "Memory",
+    "PerfectMemory",
+    "hear_entry",
+    "known_where",
+    "merge_into",
+    "threshold",
+]
 
 SEEN: Final = 99.0
 """Weight set by rule 1, learning by seeing."""
@@ -143,53 +156,82 @@ class Memory:
         )
 
 
+@numba.njit(cache=True, inline="always")
+def hear_entry(
+    w: np.ndarray, tau: np.ndarray, z: int, w_told: float, tau_told: float, perfect: bool
+) -> bool:
+    """:meth:`Memory.hear` (rule 3) on arrays, for the event backend's kernels; ``perfect``:
+    :class:`PerfectMemory`'s rule, w = w'."""
+    if tau_told > tau[z]:
+        w[z] = w_told if perfect else (w[z] + w_told) / 2.0
+        tau[z] = tau_told
+        return True
+    return False
+
+
+@numba.njit(cache=True)
+def merge_into(
+    w: np.ndarray, tau: np.ndarray, w_o: np.ndarray, tau_o: np.ndarray, perfect: bool
+) -> bool:
+    """:meth:`Memory.merge` on arrays: rule 3 entry by entry; whether any entry changed."""
+    changed = False
+    for z in range(w.shape[0]):
+        changed |= hear_entry(w, tau, z, w_o[z], tau_o[z], perfect)
+    return changed
+
+
+@numba.njit(cache=True)
+def known_where(w: np.ndarray, mask: np.ndarray) -> int:
+    """:meth:`Memory.known` on arrays: sets ``mask`` to the known zones (w > H and w > STALE)
+    and returns how many there are; -1 (and no zone known) when no w > 0.
+
+    H is :func:`threshold`'s, summed in the same order (left to right), so to the bit.
+    """
+    count, total, hi, lo = 0, 0.0, 0.0, np.inf
+    for v in w:
+        if v > 0.0:
+            count += 1
+            total += v
+            hi = max(hi, v)
+            lo = min(lo, v)
+    if count == 0:
+        mask[:] = False
+        return -1
+    bar = max(((hi - lo) / 2.0 + total / count) / 2.0, STALE)
+    n = 0
+    for z in range(w.shape[0]):
+        mask[z] = w[z] > bar
+        n += mask[z]
+    return n
+
+
 class ArrayMemory(Memory):
-    """The same memory on numpy arrays, with vectorised whole-matrix operations.
+    """The same memory on numpy arrays, with compiled whole-matrix operations.
 
     The per-entry rules (:meth:`see`, :meth:`forget`, :meth:`hear`) are :class:`Memory`'s own;
-    the whole-matrix ones (merge, copy, threshold, known, score) are vectorised with the same
-    results, entry for entry (tests/test_events_memory.py checks them against :class:`Memory`).
-    The event backend merges whole matrices at every database meeting, where numpy is ~10x
-    faster than a Python loop; a lone entry costs ~0.05 us against ~0.02 us in a list.
+    the whole-matrix ones (merge, copy, threshold, known, score) are the numba kernels above,
+    with the same results, entry for entry (tests/test_events_memory.py checks them against
+    :class:`Memory`). The event backend's kernels call the same functions on the rows of its
+    arrays (:mod:`swarmmap.events.kernels`).
     """
 
     __slots__ = ()
+    perfect = False
+    """Rule 3 as in the paper; :class:`PerfectMemory` sets it."""
 
     def __init__(self, n_zones: int) -> None:
         self.w = np.zeros(n_zones)  # type: ignore[assignment]
         self.tau = np.zeros(n_zones)  # type: ignore[assignment]
 
     def merge(self, other: Memory) -> bool:
-        """Rule 3 entry by entry, vectorised (see :meth:`Memory.merge`)."""
+        """Rule 3 entry by entry (see :meth:`Memory.merge`)."""
         w_o = np.asarray(other.w, dtype=float)
         tau_o = np.asarray(other.tau, dtype=float)
-        newer = tau_o > self.tau
-        if not np.count_nonzero(newer):
-            return False
-        np.copyto(self.w, self._told(w_o), where=newer)  # type: ignore[arg-type]
-        np.copyto(self.tau, tau_o, where=newer)  # type: ignore[arg-type]
-        return True
-
-    def _told(self, w_o: np.ndarray) -> np.ndarray:
-        """The weights rule 3 gives every entry ((w + w') * 0.5 is (w + w') / 2 to the bit)."""
-        return (self.w + w_o) * 0.5
+        return bool(merge_into(self.w, self.tau, w_o, tau_o, self.perfect))
 
     def copy_from(self, other: Memory) -> None:
         np.copyto(self.w, np.asarray(other.w, dtype=float))  # type: ignore[arg-type]
         np.copyto(self.tau, np.asarray(other.tau, dtype=float))  # type: ignore[arg-type]
-
-    def forget_where(self, crossed: np.ndarray, t: np.ndarray | float) -> int:
-        """Rule 2 at every zone of the boolean mask ``crossed`` (at times ``t``), vectorised.
-
-        Applies only where w > 0, like :meth:`forget`; returns how many weights changed
-        (entries that were not already STALE).
-        """
-        w = np.asarray(self.w)
-        hit = np.logical_and(crossed, w > 0.0)
-        changed = int(np.count_nonzero(hit)) - int(np.count_nonzero(w[hit] == STALE))
-        np.copyto(w, STALE, where=hit)
-        np.copyto(self.tau, t, where=hit)  # type: ignore[arg-type]
-        return changed
 
     def known_entries(self) -> list[int]:
         return np.flatnonzero(np.asarray(self.w) > 0.0).tolist()
@@ -201,21 +243,10 @@ class ArrayMemory(Memory):
         z = known[int(rng.integers(len(known)))]
         return z, float(self.w[z]), float(self.tau[z])
 
-    def threshold(self) -> float | None:
-        w = np.asarray(self.w)
-        positive = w[w > 0.0]
-        if positive.size == 0:
-            return None
-        hi = float(np.maximum.reduce(positive))
-        lo = float(np.minimum.reduce(positive))
-        return ((hi - lo) / 2.0 + float(np.add.reduce(positive)) / positive.size) / 2.0
-
     def known_mask(self) -> np.ndarray | None:
         """Boolean array of the known zones (w > H and w > STALE); None when no w > 0."""
-        h = self.threshold()
-        if h is None:
-            return None
-        return np.asarray(self.w) > max(h, STALE)
+        mask = np.empty(len(self.w), dtype=bool)
+        return None if known_where(self.w, mask) < 0 else mask
 
     def known(self) -> set[int]:
         mask = self.known_mask()
@@ -237,6 +268,7 @@ class PerfectMemory(ArrayMemory):
     as told, w = w', instead of averaging. The event backend's ideal mode uses it."""
 
     __slots__ = ()
+    perfect = True
 
     def hear(self, zone: int, w_told: float, tau_told: float) -> bool:
         """Rule 3 with perfect learning: if tau' > tau then w = w', tau = tau'."""
@@ -245,6 +277,3 @@ class PerfectMemory(ArrayMemory):
             self.tau[zone] = tau_told
             return True
         return False
-
-    def _told(self, w_o: np.ndarray) -> np.ndarray:
-        return w_o

@@ -40,14 +40,8 @@ from simpy.core import StopSimulation
 from simpy.events import URGENT, Event, Timeout
 
 from swarmmap.environment import Objects
-from swarmmap.events.draws import (
-    NEVER,
-    Exponential,
-    ExponentialRows,
-    Geometric,
-    Uniform,
-    inverse_rate,
-)
+from swarmmap.events import kernels
+from swarmmap.events.draws import NEVER, Geometric, Uniform, inverse_rate
 from swarmmap.events.radio import resolve_global, resolve_local
 from swarmmap.events.zones import event_options, zone_rates
 from swarmmap.memory import SEEN, STALE, ArrayMemory, PerfectMemory
@@ -129,62 +123,50 @@ class Simulation:
         self.obj_at = [-1] * nz
         for i, z in enumerate(self.objects.zones):
             self.obj_at[z] = i
+        # The state the compiled kernels share with this class (views, not copies): see
+        # swarmmap.events.kernels for the layout.
+        self._wt = np.zeros((2, n, nz))
+        self._w, self._tau = self._wt  # every worker's w and tau, one row per robot
+        self._db = np.zeros((2, nz))
         memory = PerfectMemory if self.ideal else ArrayMemory
         self.database = memory(nz)
+        self.database.w, self.database.tau = self._db
         self.workers = [memory(nz) for _ in range(n)]
-        # The workers' matrices are rows of one array each, so that a zone's column (every
-        # robot's entry) can be settled at once when an object moves in or out of it.
-        self._w = np.zeros((n, nz))
-        self._tau = np.zeros((n, nz))
         for r, mem in enumerate(self.workers):
             mem.w, mem.tau = self._w[r], self._tau[r]
-        # Zones with w > 0 of each worker and of the database, for the meetings' random entry.
-        self.known: list[list[int]] = [[] for _ in range(n)]
-        self.db_known: list[int] = []
-        self._learned: list[list[int]] = [[] for _ in range(n)]  # w > 0 since the last visit
+        self._objmask = np.zeros(nz, dtype=bool)
+        self._objmask[self.objects.zones] = True
+        # Local communication: every worker's zones with w > 0 (a meeting tells one of them)
+        # and those learned since its last database meeting; the database's.
+        self._lists = np.zeros((2, n, nz), dtype=np.int64)
+        self._list_n = np.zeros((2, n), dtype=np.int64)
+        self._db_list = np.zeros(nz, dtype=np.int64)
+        self._db_mask = np.zeros(nz, dtype=bool)
+        self._counts = np.zeros(kernels.N_COUNTS, dtype=np.int64)
+        self._draws = np.zeros((2, max(4096, 8 * (max(n, nz) + 4))))
+        self._counts[kernels.C_EXP] = self._counts[kernels.C_UNIFORM] = self._draws.shape[1]
         self.trace = DatabaseTrace(self.n_objects)
         self.env = simpy.Environment()
         self.stop_when_learned = scenario.duration_s is None
         self.steps = 0
 
         self._streams = streams
+        self._refill()
         self._geometric: dict[tuple[str, float], Geometric] = {}
-        self._u_radio = Uniform(streams.radio)
         self._u_sense = Uniform(streams.sensing)
-        self._exp = Exponential(streams.motion)
-        self._exp_rows = ExponentialRows(streams.motion, nz)
-        self._exp_cols = ExponentialRows(streams.motion, n)
         self._ring = rates.ring.tolist()
         self._see = rates.see.tolist()
         self._sight_p = rates.sight.tolist()
 
         # Lazy crossings without detection: robot r's crossings of zone z up to step
-        # base[r][z] have been applied; base = NEVER for a zone whose crossings are scheduled.
+        # base[r, z] have been applied; base = NEVER for a zone whose crossings are scheduled.
+        # Per zone, the kernels tally the crossings drawn lazily (kernels.settle); they are
+        # flushed into (kind, ring) totals when the zone's kind (free or occupied) changes.
         self._base = np.zeros((n, nz), dtype=np.int64)
-        self._base_rows = list(self._base)
-        self._objmask = np.zeros(nz, dtype=bool)
-        self._objmask[self.objects.zones] = True
+        self._zf = np.zeros((4, nz))
         self._lazy_p = [0.0] * nz
-        self._inv = np.zeros(nz)
-        self._inv_list = [0.0] * nz
         for z in range(nz):
             self._set_lazy_rate(z)
-        # Crossings drawn lazily: per zone, intervals with a crossing (ones) and the steps
-        # before their last crossing (trials, each a crossing with the zone's probability);
-        # scalar path in lists, vectorised path in arrays, both flushed into (kind, ring)
-        # totals when the zone's kind (free or occupied) changes.
-        self._ones_l = [0] * nz
-        self._trials_l = [0] * nz
-        self._ones_a = np.zeros(nz)
-        self._trials_a = np.zeros(nz)  # (trials + 1) per crossed interval: ones are subtracted
-        self._span, self._x = np.zeros(nz), np.zeros(nz)
-        self._crossed = np.zeros(nz, dtype=bool)
-        self._free = ~self._objmask
-        # Spot forgetting: steps known to hold no spot pass of a free zone, each a crossing
-        # with the zone's miss rate (cross - sight) / (1 - sight); flushed as occupied-kind
-        # trials of the zone's ring, whose rate that is, whatever the zone's kind.
-        self._mtrials_l = [0] * nz
-        self._mtrials_a = np.zeros(nz)
         self._tick_last = [0] * (n * nz)  # scheduled spot passes: the last step accounted
         self._ones_b = [[0] * rates.n_rings for _ in range(2)]
         self._trials_b = [[0] * rates.n_rings for _ in range(2)]
@@ -196,12 +178,9 @@ class Simulation:
         self._relocations: Iterator[tuple[float, int]] = iter(())
         self._stopping = False
         self._stop_step = 0
-        self._db_known_mask: np.ndarray | None = None  # the database's known zones, cached
-        self._db_n_known = 0
 
         self.n_cross_ring = [0] * rates.n_rings
         self.n_sighting = 0
-        self.n_forgetting = 0
         self.n_meeting = 0
         self.n_db = 0
         self.n_broadcast = 0
@@ -221,194 +200,130 @@ class Simulation:
         return src
 
     def _set_lazy_rate(self, z: int) -> None:
-        occupied = self.obj_at[z] >= 0
-        if occupied:
+        if self._objmask[z]:
             p = float(self.rates.miss[z])
         else:  # spot: the lazily drawn process of a free zone is its spot passes
             p = float(self.rates.sight[z] if self.spot else self.rates.cross[z])
         self._lazy_p[z] = p
-        inv = inverse_rate(p)
-        self._inv[z] = inv
-        self._inv_list[z] = inv
+        self._zf[kernels.ZF_INV, z] = inverse_rate(p)
 
     def _flush_zone(self, z: int) -> None:
-        kind = 1 if self.obj_at[z] >= 0 else 0
+        kind = 1 if self._objmask[z] else 0
         j = self._ring[z]
-        self._ones_b[kind][j] += self._ones_l[z] + int(self._ones_a[z])
-        self._trials_b[kind][j] += self._trials_l[z] + int(self._trials_a[z] - self._ones_a[z])
-        self._trials_b[1][j] += self._mtrials_l[z] + int(self._mtrials_a[z])
-        self._ones_l[z] = self._trials_l[z] = self._mtrials_l[z] = 0
-        self._ones_a[z] = self._trials_a[z] = self._mtrials_a[z] = 0.0
+        zf = self._zf
+        self._ones_b[kind][j] += int(zf[kernels.ZF_ONES, z])
+        self._trials_b[kind][j] += int(zf[kernels.ZF_TRIALS, z])
+        # (spot: the miss-rate trials are occupied-kind trials of the ring, whatever the kind)
+        self._trials_b[1][j] += int(zf[kernels.ZF_MTRIALS, z])
+        zf[kernels.ZF_ONES :, z] = 0.0
+
+    def _refill(self) -> None:
+        """Top up the kernels' draws: the unused ones move to the front, new ones follow
+        (exponentials from the motion stream, uniforms from the radio stream)."""
+        size = self._draws.shape[1]
+        for row, slot, draw in (
+            (0, kernels.C_EXP, self._streams.motion.standard_exponential),
+            (1, kernels.C_UNIFORM, self._streams.radio.random),
+        ):
+            used = int(self._counts[slot])
+            buf = self._draws[row]
+            buf[: size - used] = buf[used:]
+            buf[size - used :] = draw(used)
+            self._counts[slot] = 0
 
     def _timer(self, t: float, callback, value) -> None:  # type: ignore[no-untyped-def]
         Timeout(self.env, t - self.env._now, value).callbacks.append(callback)
 
+    @property
+    def n_forgetting(self) -> int:
+        """Forgettings so far: rule 2 turning a weight above 1 into 1."""
+        return int(self._counts[kernels.C_FORGETTING])
+
+    def known_zones(self, r: int, kind: int = kernels.L_KNOWN) -> list[int]:
+        """Worker r's zones with w > 0 (local communication), or (``kind=L_LEARNED``) those it
+        learned since its last database meeting."""
+        return self._lists[kind, r, : self._list_n[kind, r]].tolist()
+
+    def set_known_zones(self, r: int, zones: list[int], kind: int = kernels.L_KNOWN) -> None:
+        """Set one of worker r's lists (tests build memories by hand)."""
+        self._lists[kind, r, : len(zones)] = zones
+        self._list_n[kind, r] = len(zones)
+
+    @property
+    def db_known(self) -> list[int]:
+        """The database's zones with w > 0 (local communication)."""
+        return self._db_list[: self._counts[kernels.C_DB_N]].tolist()
+
+    @db_known.setter
+    def db_known(self, zones: list[int]) -> None:
+        self._db_list[: len(zones)] = zones
+        self._counts[kernels.C_DB_N] = len(zones)
+
+    def _note_new(self, r: int, z: int) -> None:
+        """Local communication: zone z, new to worker r (w was 0), joins its lists."""
+        n = self._list_n
+        for kind in (kernels.L_KNOWN, kernels.L_LEARNED):
+            self._lists[kind, r, n[kind, r]] = z
+            n[kind, r] += 1
+
     # ------------------------------------------------------------ lazy crossings
 
     def settle(self, r: int, z: int, acc: int) -> None:
-        """Apply robot r's crossings of zone z without detection up to step ``acc``.
-
-        Steps base+1..acc each held one with probability p (the zone's lazy rate), independently;
-        looking back from ``acc``, the last one is G - 1 steps before it, G ~ Geometric(p),
-        if G <= acc - base. Only the last matters: rule 2 sets w = 1 and tau = t whatever w was
-        (if w > 0). The crossings before it, and those of an interval in which a crossing
-        changes nothing (w = 0, or an occupied zone in the ideal mode), are each a Bernoulli(p)
-        trial, counted binomially at the end.
-        """
-        row = self._base_rows[r]
-        span = acc - row[z]
-        if span <= 0:
-            return
-        row[z] = acc
-        if self.spot:
-            self._settle_spot(r, z, acc, span)
-            return
-        mem = self.workers[r]
-        w = mem.w[z]
-        if w == 0.0 or (self.ideal and self.obj_at[z] >= 0):
-            self._trials_l[z] += span
-            return
-        x = self._exp() * self._inv_list[z]
-        if x < span:
-            back = int(x)
-            if w != STALE:
-                self.n_forgetting += 1
-            mem.forget(z, float(acc - back))
-            self._ones_l[z] += 1
-            self._trials_l[z] += span - 1 - back
-
-    def _settle_spot(self, r: int, z: int, acc: int, span: int) -> None:
-        """:meth:`settle` under spot forgetting: the lazy process of a free zone with w > 0 is
-        its spot passes (rate ``sight``); an occupied zone, or w = 0, has no effect.
-
-        Normal mode: a spot pass is a crossing; the steps before the last one are crossings
-        with the zone's rate, the ``back`` steps after it hold no spot pass and are crossings
-        with the miss rate. Ideal mode: spot passes are independent of crossings (as the ideal
-        sightings are), so every step is a crossing trial with the zone's rate.
-        """
-        mem = self.workers[r]
-        w = mem.w[z]
-        if w == 0.0 or self.obj_at[z] >= 0:
-            self._trials_l[z] += span
-            return
-        x = self._exp() * self._inv_list[z]
-        if x < span:
-            back = int(x)
-            if w != STALE:
-                self.n_forgetting += 1
-            mem.forget(z, float(acc - back))
-            if self.ideal:
-                self._trials_l[z] += span
-            else:
-                self._ones_l[z] += 1
-                self._trials_l[z] += span - 1 - back
-                self._mtrials_l[z] += back
-        elif self.ideal:
-            self._trials_l[z] += span
-        else:
-            self._mtrials_l[z] += span
+        """Apply robot r's crossings of zone z without detection up to step ``acc``
+        (:func:`swarmmap.events.kernels.settle`: the law, and why it is exact)."""
+        if kernels.settle(
+            self._wt,
+            self._base,
+            self._zf,
+            self._objmask,
+            self._draws,
+            self._counts,
+            r,
+            z,
+            acc,
+            self.spot,
+            self.ideal,
+        ):
+            self._refill()
 
     def settle_all(self, r: int, acc: int) -> None:
-        """:meth:`settle` for every lazy zone of robot r at once (vectorised, same law)."""
-        if self.spot:
-            self._settle_all_spot(r, acc)
-            return
-        base = self._base_rows[r]
-        span, x, crossed = self._span, self._x, self._crossed
-        np.subtract(acc, base, out=span)
-        np.multiply(self._exp_rows(), self._inv, out=x)
-        np.less(x, span, out=crossed)
-        if np.count_nonzero(crossed):
-            np.floor(x, out=x)  # steps back from acc to the last crossing
-            np.subtract(span, x, out=span)  # trials before it, plus one
-            np.add(self._trials_a, span, out=self._trials_a, where=crossed)
-            np.add(self._ones_a, crossed, out=self._ones_a)
-            np.subtract(acc, x, out=x)  # the last crossing's step
-            hit = np.logical_and(crossed, self._free) if self.ideal else crossed
-            self.n_forgetting += self.workers[r].forget_where(hit, x)
-        np.maximum(base, acc, out=base)  # (a scheduled zone keeps NEVER)
-
-    def _settle_all_spot(self, r: int, acc: int) -> None:
-        """:meth:`_settle_spot` for every lazy zone of robot r at once (vectorised, same law)."""
-        base = self._base_rows[r]
-        span, x = self._span, self._x
-        np.subtract(acc, base, out=span)
-        np.multiply(self._exp_rows(), self._inv, out=x)
-        open_ = span > 0  # (a scheduled zone keeps NEVER: span < 0)
-        effect = open_ & self._free & (self._w[r] > 0.0)
-        rest = open_ & ~effect
-        np.add(self._trials_a, span, out=self._trials_a, where=rest)
-        if np.count_nonzero(effect):
-            crossed = effect & (x < span)
-            np.floor(x, out=x)  # steps back from acc to the last spot pass
-            if self.ideal:
-                np.add(self._trials_a, span, out=self._trials_a, where=effect)
-            else:
-                np.add(self._mtrials_a, span, out=self._mtrials_a, where=effect & ~crossed)
-                np.add(self._mtrials_a, x, out=self._mtrials_a, where=crossed)
-                np.add(self._trials_a, span - x, out=self._trials_a, where=crossed)
-                np.add(self._ones_a, crossed, out=self._ones_a)
-            if np.count_nonzero(crossed):
-                self.n_forgetting += self.workers[r].forget_where(crossed, acc - x)
-        np.maximum(base, acc, out=base)
+        """:meth:`settle` for every zone of robot r."""
+        if kernels.settle_row(
+            self._wt,
+            self._base,
+            self._zf,
+            self._objmask,
+            self._draws,
+            self._counts,
+            r,
+            acc,
+            self.spot,
+            self.ideal,
+        ):
+            self._refill()
 
     def settle_zone(self, z: int, acc: int) -> None:
-        """:meth:`settle` for every robot's entry of zone z at once (vectorised, same law)."""
-        base = self._base[:, z]
-        span = acc - base
-        open_ = span > 0
-        if not np.count_nonzero(open_):
-            return
-        if self.spot:
-            self._settle_zone_spot(z, acc, base, span, open_)
-            return
-        w = self._w[:, z]
-        no_effect = self.ideal and self.obj_at[z] >= 0  # never forgets an occupied zone
-        effect = np.zeros_like(open_) if no_effect else open_ & (w > 0.0)
-        self._trials_l[z] += int(span[open_ & ~effect].sum())
-        if np.count_nonzero(effect):
-            x = self._exp_cols() * self._inv_list[z]
-            crossed = effect & (x < span)
-            n_crossed = int(np.count_nonzero(crossed))
-            if n_crossed:
-                back = np.floor(x[crossed])
-                self.n_forgetting += int(np.count_nonzero(w[crossed] != STALE))
-                self._w[crossed, z] = STALE
-                self._tau[crossed, z] = acc - back
-                self._ones_l[z] += n_crossed
-                self._trials_l[z] += int((span[crossed] - 1 - back).sum())
-        np.maximum(base, acc, out=base)  # (a scheduled entry keeps NEVER)
-
-    def _settle_zone_spot(self, z, acc, base, span, open_) -> None:  # type: ignore[no-untyped-def]
-        """:meth:`_settle_spot` for every robot's entry of zone z at once (same law)."""
-        w = self._w[:, z]
-        effect = open_ & (w > 0.0) if self.obj_at[z] < 0 else np.zeros_like(open_)
-        self._trials_l[z] += int(span[open_ & ~effect].sum())
-        if np.count_nonzero(effect):
-            x = self._exp_cols() * self._inv_list[z]
-            crossed = effect & (x < span)
-            back = np.floor(x[crossed])
-            if self.ideal:
-                self._trials_l[z] += int(span[effect].sum())
-            else:
-                self._ones_l[z] += int(np.count_nonzero(crossed))
-                self._trials_l[z] += int((span[crossed] - 1 - back).sum())
-                self._mtrials_l[z] += int(back.sum()) + int(span[effect & ~crossed].sum())
-            if np.count_nonzero(crossed):
-                self.n_forgetting += int(np.count_nonzero(w[crossed] != STALE))
-                self._w[crossed, z] = STALE
-                self._tau[crossed, z] = acc - back
-        np.maximum(base, acc, out=base)
+        """:meth:`settle` for every robot's entry of zone z."""
+        if kernels.settle_column(
+            self._wt,
+            self._base,
+            self._zf,
+            self._objmask,
+            self._draws,
+            self._counts,
+            z,
+            acc,
+            self.spot,
+            self.ideal,
+        ):
+            self._refill()
 
     def _spot_gap(self, idx: int, z: int, last: int) -> None:
         """Scheduled spot passes: account robot-steps ``_tick_last + 1 .. last`` of zone z,
         which held none (normal mode: crossings with the miss rate; ideal: the zone's rate)."""
         gap = last - self._tick_last[idx]
         self._tick_last[idx] = last
-        if self.ideal:
-            self._trials_l[z] += gap
-        else:
-            self._mtrials_l[z] += gap
+        self._zf[kernels.ZF_TRIALS if self.ideal else kernels.ZF_MTRIALS, z] += gap
 
     def _update_active(self, r: int, z: int, step: int, phase: float) -> None:
         """Global communication with broadcast forgetting: schedule the crossings of a zone
@@ -424,7 +339,7 @@ class Simulation:
         if want:
             self.settle(r, z, acc)
             self._active[idx] = True
-            self._base_rows[r][z] = NEVER
+            self._base[r, z] = NEVER
             self._tick_last[idx] = acc
             self._schedule_crossing(r, z, acc + 1)
         else:
@@ -432,7 +347,7 @@ class Simulation:
                 self._spot_gap(idx, z, acc)
             self._active[idx] = False
             self._cgen[idx] += 1
-            self._base_rows[r][z] = acc
+            self._base[r, z] = acc
 
     def _schedule_crossing(self, r: int, z: int, first_step: int) -> None:
         idx = r * self.n_zones + z
@@ -445,8 +360,7 @@ class Simulation:
         """Robot r passes over the patch in zone z: rule 1, and a broadcast (z, 99, step)."""
         mem = self.workers[r]
         if self.local and mem.w[z] == 0.0:
-            self.known[r].append(z)
-            self._learned[r].append(z)
+            self._note_new(r, z)
         mem.see(z, float(step))
         self.n_sighting += 1
         self._broadcast(r, z, SEEN, float(step), step)
@@ -457,8 +371,7 @@ class Simulation:
         """Robot r is told (z, w, tau): rule 3 (the caller has settled the entry)."""
         mem = self.workers[r]
         if self.local and mem.w[z] == 0.0:  # tau >= 1 > 0 = mem.tau[z]: the entry will change
-            self.known[r].append(z)
-            self._learned[r].append(z)
+            self._note_new(r, z)
         mem.hear(z, w, tau)
         if self.forget_broadcast and not self.plain:
             self._update_active(r, z, step, phase)
@@ -508,30 +421,24 @@ class Simulation:
 
     def meet(self, i: int, j: int, step: int) -> None:
         """Robots i and j meet: each tells the other one entry chosen among its w > 0 ones
-        (point to point, never lost); both are chosen before either is heard."""
+        (:func:`swarmmap.events.kernels.meet`)."""
         self.n_meeting += 1
-        known_i, known_j = self.known[i], self.known[j]
-        settle, u = self.settle, self._u_radio
-        # (Both entries are chosen before either is heard: hearing may grow these lists.)
-        tell_i, tell_j = bool(known_i), bool(known_j)
-        if tell_i:
-            zi = known_i[int(u() * len(known_i))]
-            settle(i, zi, step)
-            mem = self.workers[i]
-            wi, ti = mem.w[zi], mem.tau[zi]
-        if tell_j:
-            zj = known_j[int(u() * len(known_j))]
-            settle(j, zj, step)
-            mem = self.workers[j]
-            wj, tj = mem.w[zj], mem.tau[zj]
-        # A hearer's lazy crossings only raise its tau: if the told tau is not above the stored
-        # one, the news is old whatever they were, and the entry need not be settled yet.
-        if tell_i and ti > self.workers[j].tau[zi]:
-            settle(j, zi, step)
-            self.hear(j, zi, wi, ti, step, MEETING)
-        if tell_j and tj > self.workers[i].tau[zj]:
-            settle(i, zj, step)
-            self.hear(i, zj, wj, tj, step, MEETING)
+        if kernels.meet(
+            self._wt,
+            self._base,
+            self._zf,
+            self._objmask,
+            self._lists,
+            self._list_n,
+            self._draws,
+            self._counts,
+            i,
+            j,
+            step,
+            self.spot,
+            self.ideal,
+        ):
+            self._refill()
 
     def miss(self, r: int, z: int, step: int) -> bool:
         """A scheduled crossing without detection of a zone with w > 1 (global communication,
@@ -550,7 +457,7 @@ class Simulation:
             return True
         else:
             self.n_cross_ring[self._ring[z]] += 1
-        self.n_forgetting += 1
+        self._counts[kernels.C_FORGETTING] += 1
         mem.forget(z, float(step))
         self._broadcast(r, z, STALE, float(step), step)
         self._update_active(r, z, step, CROSSING)
@@ -581,7 +488,7 @@ class Simulation:
         w = mem.w[z]
         if w > 0.0:
             if w != STALE:
-                self.n_forgetting += 1
+                self._counts[kernels.C_FORGETTING] += 1
             mem.forget(z, float(step))
             if self.forget_broadcast and w > STALE:
                 self._broadcast(r, z, STALE, float(step), step)
@@ -594,20 +501,30 @@ class Simulation:
 
     def visit_database(self, r: int, step: int) -> None:
         """Robot r meets the database: it merges r's matrices with rule 3 entry by entry, and
-        r leaves with a copy of the database's (section 2.3)."""
+        r leaves with a copy of the database's (section 2.3;
+        :func:`swarmmap.events.kernels.visit`)."""
         self.n_db += 1
-        self.settle_all(r, step)
-        worker, db = self.workers[r], self.database
-        # The worker's w > 0 zones are the database's at its last visit (a subset of the
-        # database's now) and those it learned since: only these can be new to the database.
-        fresh = [z for z in self._learned[r] if db.w[z] == 0.0]
-        if db.merge(worker):
-            # (Nearly every merge moves some weight, so the score is not worth guarding.)
-            self.db_known.extend(fresh)
-            self._score(step, step * self.step_s)
-        worker.copy_from(db)
-        self.known[r] = list(self.db_known)
-        self._learned[r] = []
+        out = kernels.visit(
+            self._wt,
+            self._base,
+            self._zf,
+            self._objmask,
+            self._lists,
+            self._list_n,
+            self._db,
+            self._db_list,
+            self._db_mask,
+            self._draws,
+            self._counts,
+            r,
+            step,
+            self.spot,
+            self.ideal,
+        )
+        if out & kernels.LOW:
+            self._refill()
+        if out & kernels.CHANGED:
+            self._record(step, step * self.step_s)
 
     def relocate(self, i: int, t_s: float, step: int) -> None:
         """Object i moves at ``t_s`` seconds, in step ``step`` (phase 0)."""
@@ -618,17 +535,12 @@ class Simulation:
         acc = step - 1
         lazy = not self.plain
         if lazy:
-            for z in (old, new):
-                if self.n_robots > 6:  # numpy's fixed cost per call pays off from ~6 robots
-                    self.settle_zone(z, acc)
-                else:
-                    for r in range(self.n_robots):
-                        self.settle(r, z, acc)
+            self.settle_zone(old, acc)
+            self.settle_zone(new, acc)
         self._flush_zone(old)
         self._flush_zone(new)
         self.obj_at[old], self.obj_at[new] = -1, i
         self._objmask[old], self._objmask[new] = False, True
-        self._free[old], self._free[new] = True, False
         self._set_lazy_rate(old)
         self._set_lazy_rate(new)
         if lazy and self.forget_broadcast:
@@ -648,18 +560,18 @@ class Simulation:
                 self._sgen[idx] += 1
                 self._timer(step + src() - 1 + SIGHTING, self._on_sighting, (r, i, self._sgen[idx]))
         t_rec = min(max(t_s, (step - 1) * self.step_s), step * self.step_s)
-        self._score(step, t_rec, weights_changed=False)
+        self._score(step, t_rec)
 
-    def _score(self, step: int, t_s: float, weights_changed: bool = True) -> None:
-        """Record the database's (correct, incorrect) at ``t_s``; the known zones are
-        recomputed only when its weights changed (a relocation moves objects, not weights)."""
-        if weights_changed:
-            mask = self.database.known_mask()
-            self._db_known_mask = mask
-            self._db_n_known = 0 if mask is None else int(np.count_nonzero(mask))
-        mask = self._db_known_mask
-        correct = 0 if mask is None else sum(1 for z in self.objects.zones if mask[z])
-        self.trace.record(t_s, correct, self._db_n_known - correct)
+    def _score(self, step: int, t_s: float) -> None:
+        """Record the database's (correct, incorrect) at ``t_s``."""
+        kernels.score(self._db, self._objmask, self._db_mask, self._counts)
+        self._record(step, t_s)
+
+    def _record(self, step: int, t_s: float) -> None:
+        """Note the database's score (in ``_counts``) at ``t_s``; stop a static run when it
+        has learned."""
+        correct = int(self._counts[kernels.C_CORRECT])
+        self.trace.record(t_s, correct, int(self._counts[kernels.C_KNOWN]) - correct)
         if self.stop_when_learned and self.trace.learned and not self._stopping:
             # Stop once the current event is done, before any other of this step.
             self._stopping = True
@@ -682,7 +594,7 @@ class Simulation:
             # The step's crossing of z is this sighting: settle the misses before it.
             self.settle(r, z, step - 1)
             if not self._active[r * self.n_zones + z]:
-                self._base_rows[r][z] = step
+                self._base[r, z] = step
             self.n_cross_ring[self._ring[z]] += 1
         self.sight(r, z, step)
         p = self.scenario.primitives.p_s if self.ideal else self._sight_p[z]

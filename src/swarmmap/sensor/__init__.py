@@ -2,9 +2,9 @@
 
 The stand-in for the paper's Webots runs: differential-drive robots with IR, ground sensor,
 compass and odometry in the paper's arenas, running the five-module controller of section 2.3
-and the shared :mod:`swarmmap.memory` rules. Optional: the ``sensor`` extra installs pymunk and
-numba, and importing this package without them raises ImportError, which
-:mod:`swarmmap.experiment` turns into one line saying how to install them.
+and the shared :mod:`swarmmap.memory` rules. Optional: the ``sensor`` extra installs pymunk
+(numba is a core dependency), and importing this package without it raises ImportError, which
+:mod:`swarmmap.experiment` turns into one line saying how to install it.
 
 Modules, one per job: :mod:`~.params` (config), :mod:`~.world` (pymunk space),
 :mod:`~.sensors`, :mod:`~.controller`, :mod:`~.odometry` and :mod:`~.kernel` (the per-cycle
@@ -14,7 +14,6 @@ numba kernel), :mod:`~.radio` (communication), :mod:`~.measure` (rates), :mod:`~
 
 from __future__ import annotations
 
-import numba  # noqa: F401  (imported here so that a missing numba surfaces as ImportError)
 import pymunk  # noqa: F401  (imported here so that a missing pymunk surfaces as ImportError)
 
 from swarmmap.sensor.params import SensorParams, params_for

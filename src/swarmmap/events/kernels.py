@@ -1,0 +1,238 @@
+"""The event backend's hot paths, compiled: lazy crossings, robot meetings, database meetings.
+
+A Python handler pays ~0.1 us per attribute or numpy element it touches, and these three
+handlers touch dozens (a database meeting settles, merges and copies whole matrices): in
+Python they cost 5-20 bare simpy events each (docs/benchmarks.md). Here each is one numba call
+on arrays that :class:`~swarmmap.events.simulation.Simulation` shares with its Python code
+(views, not copies), so the simpy handler around it is most of an event's cost.
+
+The state, as the kernels see it (every array is the simulation's own):
+
+- ``wt[0]``, ``wt[1]``: every worker's weights w and times tau, shape (robots, zones); the
+  workers' :class:`~swarmmap.memory.ArrayMemory` rows are views of them; ``db[0]``, ``db[1]``
+  the database's.
+- ``base[r, z]``: the last step whose crossings of z by robot r have been applied (``NEVER``
+  for a zone whose crossings are scheduled as events).
+- ``zf[ZF_INV]``: per zone, 1 / -log(1 - p) of its lazy crossing probability p;
+  ``zf[ZF_ONES]``, ``zf[ZF_TRIALS]``, ``zf[ZF_MTRIALS]``: the lazily drawn crossings' tallies
+  (section :func:`settle`).
+- ``occupied[z]``: zone z holds an object.
+- ``lists[L_KNOWN, r, :list_n[L_KNOWN, r]]``: worker r's zones with w > 0 (local
+  communication: the entries a meeting may tell); ``lists[L_LEARNED, r, ...]``: those it
+  learned since its last database meeting; ``db_list[:counts[C_DB_N]]``: the database's.
+- ``draws[0]``, ``draws[1]``: standard exponential and uniform variates, consumed from
+  ``counts[C_EXP]`` and ``counts[C_UNIFORM]`` on; every kernel returns (bit ``LOW``) when fewer
+  than one call's worth are left, and the simulation then refills them from its streams.
+- ``counts[C_FORGETTING]``: forgettings so far; ``counts[C_KNOWN]``, ``counts[C_CORRECT]``: the
+  database's known zones and correct ones at its last :func:`score`.
+"""
+
+from __future__ import annotations
+
+import numba
+
+from swarmmap.memory import STALE, hear_entry, known_where, merge_into
+
+__all__ = [
+    "CHANGED",
+    "C_CORRECT",
+    "C_DB_N",
+    "C_EXP",
+    "C_FORGETTING",
+    "C_KNOWN",
+    "C_UNIFORM",
+    "LOW",
+    "L_KNOWN",
+    "L_LEARNED",
+    "N_COUNTS",
+    "ZF_INV",
+    "ZF_MTRIALS",
+    "ZF_ONES",
+    "ZF_TRIALS",
+    "meet",
+    "score",
+    "settle",
+    "settle_column",
+    "settle_row",
+    "visit",
+]
+
+ZF_INV, ZF_ONES, ZF_TRIALS, ZF_MTRIALS = 0, 1, 2, 3
+L_KNOWN, L_LEARNED = 0, 1
+C_FORGETTING, C_EXP, C_UNIFORM, C_DB_N, C_KNOWN, C_CORRECT = 0, 1, 2, 3, 4, 5
+N_COUNTS = 6
+LOW, CHANGED = 1, 2
+"""Bits of a kernel's return value: refill the draws; the database's weights changed."""
+
+
+@numba.njit(cache=True, inline="always")
+def _low(wt, draws, counts) -> int:
+    """LOW when a call could run out of draws (at most max(robots, zones) + 4 per call)."""
+    margin = max(wt.shape[1], wt.shape[2]) + 4
+    left = draws.shape[1] - max(counts[C_EXP], counts[C_UNIFORM])
+    return LOW if left < margin else 0
+
+
+@numba.njit(cache=True, inline="always")
+def _draw(draws, counts, row, slot) -> float:
+    k = counts[slot]
+    counts[slot] = k + 1
+    return draws[row, k]
+
+
+@numba.njit(cache=True)
+def _settle(wt, base, zf, occupied, draws, counts, r0, r1, z0, z1, acc, spot, ideal) -> None:
+    """Apply robot r's crossings of zone z without detection up to step ``acc``, for every r in
+    r0..r1-1 and z in z0..z1-1 (one loop: an inlined call per entry would cost ~60 ns).
+
+    Steps base+1..acc each held one with probability p (the zone's lazy rate), independently;
+    looking back from ``acc``, the last one is G - 1 steps before it, G ~ Geometric(p), if
+    G <= acc - base (G = 1 + floor(E / -log(1 - p)), E standard exponential). Only the last
+    matters: rule 2 sets w = 1 and tau = t whatever w was (if w > 0). The crossings before it,
+    and those of an interval in which a crossing changes nothing, are each a Bernoulli(p) trial
+    (``ZF_TRIALS``), counted binomially at the end of the run; ``ZF_ONES`` counts the intervals'
+    last crossings.
+
+    ``event.forgetting=zone``: a crossing changes nothing where w = 0, or (ideal mode) over an
+    occupied zone. ``spot``: the lazy process of a free zone with w > 0 is its spot passes
+    (rate ``sight``); an occupied zone, or w = 0, has no effect. In the normal mode a spot pass
+    is a crossing: the steps before the last one are crossings with the zone's rate, the
+    ``back`` steps after it hold no spot pass and are crossings with the miss rate
+    (``ZF_MTRIALS``); in the ideal mode spot passes are independent of crossings (as the ideal
+    sightings are), so every step is a crossing trial with the zone's rate.
+    """
+    for r in range(r0, r1):
+        for z in range(z0, z1):
+            span = acc - base[r, z]
+            if span <= 0:
+                continue
+            base[r, z] = acc
+            w = wt[0, r, z]
+            if w == 0.0 or ((spot or ideal) and occupied[z]):
+                zf[ZF_TRIALS, z] += span
+                continue
+            x = _draw(draws, counts, 0, C_EXP) * zf[ZF_INV, z]
+            if x < span:
+                back = int(x)
+                if w != STALE:
+                    counts[C_FORGETTING] += 1
+                wt[0, r, z] = STALE  # rule 2
+                wt[1, r, z] = acc - back
+                if spot and ideal:
+                    zf[ZF_TRIALS, z] += span
+                else:
+                    zf[ZF_ONES, z] += 1
+                    zf[ZF_TRIALS, z] += span - 1 - back
+                    if spot:
+                        zf[ZF_MTRIALS, z] += back
+            elif spot and ideal:
+                zf[ZF_TRIALS, z] += span
+            elif spot:
+                zf[ZF_MTRIALS, z] += span
+
+
+@numba.njit(cache=True)
+def settle(wt, base, zf, occupied, draws, counts, r, z, acc, spot, ideal) -> int:
+    """:func:`_settle` for one entry; returns ``LOW`` or 0."""
+    _settle(wt, base, zf, occupied, draws, counts, r, r + 1, z, z + 1, acc, spot, ideal)
+    return _low(wt, draws, counts)
+
+
+@numba.njit(cache=True)
+def settle_row(wt, base, zf, occupied, draws, counts, r, acc, spot, ideal) -> int:
+    """:func:`_settle` for every zone of robot r."""
+    _settle(wt, base, zf, occupied, draws, counts, r, r + 1, 0, wt.shape[2], acc, spot, ideal)
+    return _low(wt, draws, counts)
+
+
+@numba.njit(cache=True)
+def settle_column(wt, base, zf, occupied, draws, counts, z, acc, spot, ideal) -> int:
+    """:func:`_settle` for every robot's entry of zone z (before an object moves in or out)."""
+    _settle(wt, base, zf, occupied, draws, counts, 0, wt.shape[1], z, z + 1, acc, spot, ideal)
+    return _low(wt, draws, counts)
+
+
+@numba.njit(cache=True, inline="always")
+def _hear(wt, lists, list_n, r, z, w_told, tau_told, perfect) -> None:
+    """Rule 3 for robot r, told (z, w', tau') in a meeting; z joins its lists if new to it."""
+    if wt[0, r, z] == 0.0:  # tau' >= 1 > 0 = tau: the entry will change
+        for kind in (L_KNOWN, L_LEARNED):
+            lists[kind, r, list_n[kind, r]] = z
+            list_n[kind, r] += 1
+    hear_entry(wt[0, r], wt[1, r], z, w_told, tau_told, perfect)
+
+
+@numba.njit(cache=True)
+def meet(wt, base, zf, occupied, lists, list_n, draws, counts, i, j, step, spot, ideal) -> int:
+    """Robots i and j meet (section 2.3, local communication): each tells the other one entry
+    chosen uniformly among its w > 0 ones (point to point, never lost); both are chosen, and
+    settled, before either is heard. Returns ``LOW`` or 0."""
+    tau = wt[1]
+    n_i, n_j = list_n[L_KNOWN, i], list_n[L_KNOWN, j]
+    zi = zj = -1
+    wi = ti = wj = tj = 0.0
+    if n_i:
+        zi = lists[L_KNOWN, i, int(_draw(draws, counts, 1, C_UNIFORM) * n_i)]
+        _settle(wt, base, zf, occupied, draws, counts, i, i + 1, zi, zi + 1, step, spot, ideal)
+        wi, ti = wt[0, i, zi], tau[i, zi]
+    if n_j:
+        zj = lists[L_KNOWN, j, int(_draw(draws, counts, 1, C_UNIFORM) * n_j)]
+        _settle(wt, base, zf, occupied, draws, counts, j, j + 1, zj, zj + 1, step, spot, ideal)
+        wj, tj = wt[0, j, zj], tau[j, zj]
+    # A hearer's lazy crossings only raise its tau: if the told tau is not above the stored
+    # one, the news is old whatever they were, and the entry need not be settled yet.
+    if n_i and ti > tau[j, zi]:
+        _settle(wt, base, zf, occupied, draws, counts, j, j + 1, zi, zi + 1, step, spot, ideal)
+        _hear(wt, lists, list_n, j, zi, wi, ti, ideal)
+    if n_j and tj > tau[i, zj]:
+        _settle(wt, base, zf, occupied, draws, counts, i, i + 1, zj, zj + 1, step, spot, ideal)
+        _hear(wt, lists, list_n, i, zj, wj, tj, ideal)
+    return _low(wt, draws, counts)
+
+
+@numba.njit(cache=True)
+def score(db, occupied, db_mask, counts) -> None:
+    """The database's known zones (``db_mask``), their number and the correct ones among them
+    (``counts[C_KNOWN]``, ``counts[C_CORRECT]``): objects whose current zone is known."""
+    n_known = known_where(db[0], db_mask)
+    correct = 0
+    if n_known > 0:
+        for z in range(db_mask.shape[0]):
+            if db_mask[z] and occupied[z]:
+                correct += 1
+    counts[C_KNOWN] = max(n_known, 0)
+    counts[C_CORRECT] = correct
+
+
+@numba.njit(cache=True)
+def visit(
+    wt, base, zf, occupied, lists, list_n, db, db_list, db_mask, draws, counts, r, step, spot, ideal
+) -> int:
+    """Robot r meets the database (section 2.3, local communication): the database merges r's
+    matrices with rule 3 entry by entry (perfect learning in the ideal mode), and r leaves with
+    a copy of the database's, and of its known zones. Returns ``LOW`` | ``CHANGED`` bits; when
+    the database changed its :func:`score` is in ``counts``."""
+    _ = settle_row(wt, base, zf, occupied, draws, counts, r, step, spot, ideal)
+    # The worker's w > 0 zones are the database's at its last visit (a subset of the database's
+    # now) and those it learned since: only these can be new to the database. They are written
+    # after its list, and kept if the merge changes anything.
+    n_db = counts[C_DB_N]
+    k = n_db
+    for m in range(list_n[L_LEARNED, r]):
+        z = lists[L_LEARNED, r, m]
+        if db[0, z] == 0.0:
+            db_list[k] = z
+            k += 1
+    changed = merge_into(db[0], db[1], wt[0, r], wt[1, r], ideal)
+    out = _low(wt, draws, counts)
+    if changed:
+        n_db = k
+        counts[C_DB_N] = k
+        score(db, occupied, db_mask, counts)
+        out |= CHANGED
+    wt[0, r, :] = db[0]
+    wt[1, r, :] = db[1]
+    lists[L_KNOWN, r, :n_db] = db_list[:n_db]
+    list_n[L_KNOWN, r] = n_db
+    list_n[L_LEARNED, r] = 0
+    return out
