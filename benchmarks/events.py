@@ -39,12 +39,20 @@ from swarmmap.experiment import RunSpec, scenario_for, seed_sequence
 from swarmmap.scenario import Streams
 
 
-def make(arena, n_robots, period_s, duration_s, seed=1, comm="local"):
+def make(arena, n_robots, period_s, duration_s, seed=1, comm="local", overrides=()):
     spec = RunSpec(
         "event", comm, arena, n_robots, period_s=period_s, duration_s=duration_s, seed=seed
     )
-    sc = scenario_for(spec, load_config())
+    sc = scenario_for(spec, load_config(overrides=list(overrides)))
     return Simulation(sc, Streams.from_seed_sequence(seed_sequence(spec)))
+
+
+def warm_up():
+    """Compile (or load from numba's cache) the kernels before anything is timed."""
+    t0 = time.perf_counter()
+    for comm in ("local", "global"):
+        make("square", 2, 20.0, 200.0, comm=comm).run()
+    return time.perf_counter() - t0
 
 
 def processed(sim: Simulation) -> int:
@@ -52,8 +60,8 @@ def processed(sim: Simulation) -> int:
     return next(sim.env._eid) - len(sim.env._queue)
 
 
-def timed_run(arena, n_robots, period_s, duration_s, seed=1):
-    sim = make(arena, n_robots, period_s, duration_s, seed)
+def timed_run(arena, n_robots, period_s, duration_s, seed=1, overrides=()):
+    sim = make(arena, n_robots, period_s, duration_s, seed, overrides=overrides)
     t0 = time.process_time()
     out = sim.run()
     dt = time.process_time() - t0
@@ -86,10 +94,13 @@ def chains(sim: Simulation) -> list[float]:
     out = [pr.p_s] * (n * sim.n_objects)
     if sim.local:
         out += [pr.p_r] * (n * (n - 1) // 2) + [pr.p_db] * n
+    if sim.plain:  # every robot's crossings of every zone
+        out += [float(p) for p in sim.rates.cross] * n
     return out
 
 
 def per_event(args):
+    print(f"numba kernels compiled or loaded from the cache in {warm_up():.1f} s (not timed)")
     ratios, rows = [], []
     for _ in range(args.repeat):
         dt, events, out, sim = timed_run("big", 15, args.period, args.duration)
@@ -112,6 +123,7 @@ def per_event(args):
         f"{dt / n_events * 1e6:.2f} us, ratio {dt / n_events / bare:.2f}"
     )
     print(f"  per step: {dt / steps * 1e6:.1f} us = {dt / steps / bare:.1f} bare simpy events")
+    plain(args, dt)
     if args.profile:
         sim = make("big", 15, args.period, args.duration)
         prof = cProfile.Profile(time.process_time)
@@ -123,6 +135,24 @@ def per_event(args):
             cum = sum(v[3] for k, v in stats.stats.items() if k[2] == name)
             print(f"    {name:15s} {cum / total:5.1%}")
         stats.sort_stats("tottime").print_stats(12)
+
+
+def plain(args, lazy_dt):
+    """The same run with every crossing a scheduled simpy event (``event.plain``)."""
+    ratios, dts = [], []
+    for _ in range(args.repeat):
+        dt, events, _, sim = timed_run(
+            "big", 15, args.period, args.duration, overrides=["event.plain=true"]
+        )
+        bare_dt, bare_events = bare_simpy(chains(sim), min(events, 400000))
+        ratios.append(dt / events / (bare_dt / bare_events))
+        dts.append(dt)
+    print(
+        f"  event.plain=true (every crossing scheduled): {events} simpy events, ratio per simpy"
+        f" event {statistics.median(ratios):.2f} (runs: {', '.join(f'{r:.2f}' for r in ratios)});"
+        f" run time {statistics.median(dts):.2f} s, {statistics.median(dts) / lazy_dt:.1f}x the"
+        " lazy run's"
+    )
 
 
 FIG5 = {

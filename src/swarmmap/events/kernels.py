@@ -31,7 +31,8 @@ from __future__ import annotations
 
 import numba
 
-from swarmmap.memory import STALE, hear_entry, known_where, merge_into
+from swarmmap.events.draws import NEVER
+from swarmmap.memory import SEEN, STALE, hear_entry, known_where, merge_into
 
 __all__ = [
     "CHANGED",
@@ -49,11 +50,13 @@ __all__ = [
     "ZF_MTRIALS",
     "ZF_ONES",
     "ZF_TRIALS",
+    "hear",
     "meet",
     "score",
     "settle",
     "settle_column",
     "settle_row",
+    "sight",
     "visit",
 ]
 
@@ -153,13 +156,64 @@ def settle_column(wt, base, zf, occupied, draws, counts, z, acc, spot, ideal) ->
 
 
 @numba.njit(cache=True, inline="always")
-def _hear(wt, lists, list_n, r, z, w_told, tau_told, perfect) -> None:
-    """Rule 3 for robot r, told (z, w', tau') in a meeting; z joins its lists if new to it."""
-    if wt[0, r, z] == 0.0:  # tau' >= 1 > 0 = tau: the entry will change
-        for kind in (L_KNOWN, L_LEARNED):
-            lists[kind, r, list_n[kind, r]] = z
-            list_n[kind, r] += 1
+def _note(lists, list_n, r, z) -> None:
+    """Zone z, new to worker r (its w was 0), joins r's lists (local communication)."""
+    for kind in (L_KNOWN, L_LEARNED):
+        lists[kind, r, list_n[kind, r]] = z
+        list_n[kind, r] += 1
+
+
+@numba.njit(cache=True, inline="always")
+def _hear(wt, lists, list_n, r, z, w_told, tau_told, local, perfect) -> None:
+    """Rule 3 for robot r, told (z, w', tau'); under local communication z joins its lists if
+    new to it."""
+    if local and wt[0, r, z] == 0.0:  # tau' >= 1 > 0 = tau: the entry will change
+        _note(lists, list_n, r, z)
     hear_entry(wt[0, r], wt[1, r], z, w_told, tau_told, perfect)
+
+
+@numba.njit(cache=True)
+def sight(
+    wt, base, zf, occupied, lists, list_n, draws, counts, r, z, step, crossing, local, spot, ideal
+) -> int:
+    """Robot r passes over the patch in zone z at ``step``: rule 1. ``crossing``: the sighting is
+    the step's crossing of z (lazy crossings, normal mode), so the misses before it are settled
+    first and the zone's lazy crossings go on from this step. Returns ``LOW`` or 0."""
+    if crossing:
+        _settle(wt, base, zf, occupied, draws, counts, r, r + 1, z, z + 1, step - 1, spot, ideal)
+        if base[r, z] != NEVER:  # (NEVER: the zone's crossings are scheduled events)
+            base[r, z] = step
+    if local and wt[0, r, z] == 0.0:
+        _note(lists, list_n, r, z)
+    wt[0, r, z] = SEEN
+    wt[1, r, z] = step
+    return _low(wt, draws, counts)
+
+
+@numba.njit(cache=True)
+def hear(
+    wt,
+    base,
+    zf,
+    occupied,
+    lists,
+    list_n,
+    draws,
+    counts,
+    r,
+    z,
+    w_told,
+    tau_told,
+    step,
+    local,
+    spot,
+    ideal,
+) -> int:
+    """Robot r hears (z, w', tau') broadcast in ``step``: its entry is settled, then rule 3
+    (perfect learning in the ideal mode). Returns ``LOW`` or 0."""
+    _settle(wt, base, zf, occupied, draws, counts, r, r + 1, z, z + 1, step, spot, ideal)
+    _hear(wt, lists, list_n, r, z, w_told, tau_told, local, ideal)
+    return _low(wt, draws, counts)
 
 
 @numba.njit(cache=True)
@@ -183,10 +237,10 @@ def meet(wt, base, zf, occupied, lists, list_n, draws, counts, i, j, step, spot,
     # one, the news is old whatever they were, and the entry need not be settled yet.
     if n_i and ti > tau[j, zi]:
         _settle(wt, base, zf, occupied, draws, counts, j, j + 1, zi, zi + 1, step, spot, ideal)
-        _hear(wt, lists, list_n, j, zi, wi, ti, ideal)
+        _hear(wt, lists, list_n, j, zi, wi, ti, True, ideal)
     if n_j and tj > tau[i, zj]:
         _settle(wt, base, zf, occupied, draws, counts, i, i + 1, zj, zj + 1, step, spot, ideal)
-        _hear(wt, lists, list_n, i, zj, wj, tj, ideal)
+        _hear(wt, lists, list_n, i, zj, wj, tj, True, ideal)
     return _low(wt, draws, counts)
 
 

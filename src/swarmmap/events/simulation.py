@@ -153,6 +153,12 @@ class Simulation:
         self._streams = streams
         self._refill()
         self._geometric: dict[tuple[str, float], Geometric] = {}
+        # Waiting times of the fixed-rate processes (a source per stream and probability).
+        self._sight_src = [self._geo("sensing", p) for p in rates.sight.tolist()]
+        self._ideal_sight = self._geo("sensing", prim.p_s)
+        self._meet_gap = self._geo("motion", prim.p_r)
+        self._visit_gap = self._geo("motion", prim.p_db)
+        self._radio_gap = self._geo("radio", prim.p_c)
         self._u_sense = Uniform(streams.sensing)
         self._ring = rates.ring.tolist()
         self._see = rates.see.tolist()
@@ -259,13 +265,6 @@ class Simulation:
         self._db_list[: len(zones)] = zones
         self._counts[kernels.C_DB_N] = len(zones)
 
-    def _note_new(self, r: int, z: int) -> None:
-        """Local communication: zone z, new to worker r (w was 0), joins its lists."""
-        n = self._list_n
-        for kind in (kernels.L_KNOWN, kernels.L_LEARNED):
-            self._lists[kind, r, n[kind, r]] = z
-            n[kind, r] += 1
-
     # ------------------------------------------------------------ lazy crossings
 
     def settle(self, r: int, z: int, acc: int) -> None:
@@ -356,23 +355,26 @@ class Simulation:
 
     # ------------------------------------------------------------------ handlers
 
-    def sight(self, r: int, z: int, step: int) -> None:
-        """Robot r passes over the patch in zone z: rule 1, and a broadcast (z, 99, step)."""
-        mem = self.workers[r]
-        if self.local and mem.w[z] == 0.0:
-            self._note_new(r, z)
-        mem.see(z, float(step))
+    def sight(self, r: int, z: int, step: int, crossing: bool = False) -> None:
+        """Robot r passes over the patch in zone z: rule 1, and a broadcast (z, 99, step).
+        ``crossing``: it is the step's lazily drawn crossing of z (:func:`kernels.sight`)."""
+        if kernels.sight(
+            self._wt, self._base, self._zf, self._objmask, self._lists, self._list_n,
+            self._draws, self._counts, r, z, step, crossing, self.local, self.spot, self.ideal,
+        ):  # fmt: skip
+            self._refill()
         self.n_sighting += 1
         self._broadcast(r, z, SEEN, float(step), step)
         if self.forget_broadcast and not self.plain:
             self._update_active(r, z, step, SIGHTING)
 
     def hear(self, r: int, z: int, w: float, tau: float, step: int, phase: float) -> None:
-        """Robot r is told (z, w, tau): rule 3 (the caller has settled the entry)."""
-        mem = self.workers[r]
-        if self.local and mem.w[z] == 0.0:  # tau >= 1 > 0 = mem.tau[z]: the entry will change
-            self._note_new(r, z)
-        mem.hear(z, w, tau)
+        """Robot r is told (z, w, tau) in ``step``: its entry is settled, then rule 3."""
+        if kernels.hear(
+            self._wt, self._base, self._zf, self._objmask, self._lists, self._list_n,
+            self._draws, self._counts, r, z, w, tau, step, self.local, self.spot, self.ideal,
+        ):  # fmt: skip
+            self._refill()
         if self.forget_broadcast and not self.plain:
             self._update_active(r, z, step, phase)
 
@@ -388,12 +390,11 @@ class Simulation:
         senders = list(pending)
         n = self.n_robots
         if self.local:
-            rec = resolve_local(senders, n, self._geo("radio", self.p_c))
+            rec = resolve_local(senders, n, self._radio_gap)
             self.n_sending += len(senders)
             self.n_in_range += rec.in_range
             for r, b in rec.heard:
                 for z, w, tau in pending[b]:
-                    self.settle(r, z, step)
                     self.hear(r, z, w, tau, step, RADIO)
                     self.n_hearing += 1
             self.n_lost += sum(len(pending[b]) for _, b in rec.jammed)
@@ -407,7 +408,6 @@ class Simulation:
         for r in range(n):
             if r != b:
                 for z, w, tau in msgs:
-                    self.settle(r, z, step)
                     self.hear(r, z, w, tau, step, RADIO)
         db = self.database
         changed = False
@@ -554,7 +554,7 @@ class Simulation:
         if lazy and not self.ideal and self._sight_p[new] != self._sight_p[old]:
             # The sighting rate is the new zone's (with ring weights; under uniform coverage
             # it is P_s everywhere, and the clock runs on: memoryless).
-            src = self._geo("sensing", self._sight_p[new])
+            src = self._sight_src[new]
             for r in range(self.n_robots):
                 idx = r * self.n_objects + i
                 self._sgen[idx] += 1
@@ -590,15 +590,12 @@ class Simulation:
             return
         step = int(self.env._now)
         z = self.objects.zones[i]
-        if not (self.plain or self.ideal):
-            # The step's crossing of z is this sighting: settle the misses before it.
-            self.settle(r, z, step - 1)
-            if not self._active[r * self.n_zones + z]:
-                self._base[r, z] = step
+        lazy = not (self.plain or self.ideal)
+        if lazy:  # the step's crossing of z is this sighting
             self.n_cross_ring[self._ring[z]] += 1
-        self.sight(r, z, step)
-        p = self.scenario.primitives.p_s if self.ideal else self._sight_p[z]
-        Timeout(self.env, self._geo("sensing", p)(), ev._value).callbacks.append(self._on_sighting)
+        self.sight(r, z, step, crossing=lazy)
+        src = self._ideal_sight if self.ideal else self._sight_src[z]
+        Timeout(self.env, src(), ev._value).callbacks.append(self._on_sighting)
 
     def _on_crossing(self, ev: Timeout) -> None:
         r, z, gen = ev._value
@@ -617,7 +614,7 @@ class Simulation:
     def _on_spot_plain(self, ev: Timeout) -> None:
         r, z = ev._value
         self.spot_pass(r, z, int(self.env._now))
-        g = self._geo("sensing", self._sight_p[z])()
+        g = self._sight_src[z]()
         Timeout(self.env, g, ev._value).callbacks.append(self._on_spot_plain)
 
     def _on_radio(self, ev: Timeout) -> None:
@@ -626,13 +623,11 @@ class Simulation:
     def _on_meeting(self, ev: Timeout) -> None:
         i, j = ev._value
         self.meet(i, j, int(self.env._now))
-        g = self._geo("motion", self.scenario.primitives.p_r)()
-        Timeout(self.env, g, ev._value).callbacks.append(self._on_meeting)
+        Timeout(self.env, self._meet_gap(), ev._value).callbacks.append(self._on_meeting)
 
     def _on_database(self, ev: Timeout) -> None:
         self.visit_database(ev._value, int(self.env._now))
-        g = self._geo("motion", self.scenario.primitives.p_db)()
-        Timeout(self.env, g, ev._value).callbacks.append(self._on_database)
+        Timeout(self.env, self._visit_gap(), ev._value).callbacks.append(self._on_database)
 
     def _on_relocation(self, ev: Timeout) -> None:
         t_s, i, step = ev._value
@@ -652,7 +647,6 @@ class Simulation:
     def start(self) -> None:
         """Schedule the first event of every process (called by :meth:`run`)."""
         n, nz = self.n_robots, self.n_zones
-        prim = self.scenario.primitives
         if self.plain:
             self._base.fill(NEVER)
             for r in range(n):
@@ -662,22 +656,19 @@ class Simulation:
             if self.spot and self.ideal:
                 for r in range(n):
                     for z in range(nz):
-                        g = self._geo("sensing", self._sight_p[z])()
+                        g = self._sight_src[z]()
                         self._timer(g + CROSSING, self._on_spot_plain, (r, z))
         if self.ideal or not self.plain:
             for r in range(n):
                 for i, z in enumerate(self.objects.zones):
-                    p = prim.p_s if self.ideal else self._sight_p[z]
-                    g = self._geo("sensing", p)()
-                    self._timer(g + SIGHTING, self._on_sighting, (r, i, 0))
+                    src = self._ideal_sight if self.ideal else self._sight_src[z]
+                    self._timer(src() + SIGHTING, self._on_sighting, (r, i, 0))
         if self.local:
-            meet = self._geo("motion", prim.p_r)
             for i in range(n):
                 for j in range(i + 1, n):
-                    self._timer(meet() + MEETING, self._on_meeting, (i, j))
-            visit = self._geo("motion", prim.p_db)
+                    self._timer(self._meet_gap() + MEETING, self._on_meeting, (i, j))
             for r in range(n):
-                self._timer(visit() + DATABASE, self._on_database, r)
+                self._timer(self._visit_gap() + DATABASE, self._on_database, r)
         self._relocations = self.objects.relocation_times(self.scenario.end_s)
         self._next_relocation()
         if self.scenario.progress is not None:
