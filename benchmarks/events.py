@@ -33,8 +33,8 @@ import numpy as np
 import simpy
 
 from swarmmap.config import load_config
+from swarmmap.draws import Geometric
 from swarmmap.events import Simulation
-from swarmmap.events.draws import Geometric
 from swarmmap.experiment import RunSpec, scenario_for, seed_sequence
 from swarmmap.scenario import Streams
 

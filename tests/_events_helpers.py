@@ -7,8 +7,8 @@ from functools import cache
 import numpy as np
 
 from swarmmap.config import load_config
+from swarmmap.draws import NEVER
 from swarmmap.events import Simulation
-from swarmmap.events.draws import NEVER
 from swarmmap.events.kernels import ZF_INV
 from swarmmap.experiment import RunSpec, scenario_for, seed_sequence
 from swarmmap.scenario import Scenario, Streams

@@ -40,19 +40,26 @@ def test_relocation_keeps_distinct_zones_and_period(arena):
 
 
 def test_new_zone_uniform_among_free(config):
+    from scipy import stats
+
     from swarmmap.geometry import arena_from_config
 
     arena = arena_from_config("square", config)
     rng = np.random.default_rng(2)
     objs = Objects(arena, 4, 10.0, rng)
+    others = set(objs.zones[1:])
     counts = np.zeros(16)
     for _ in range(4000):
-        _, new = objs.relocate(0)
+        old, new = objs.relocate(0)
+        assert new != old
+        assert new not in others
+        assert len(set(objs.zones)) == 4
         counts[new] += 1
-    # 16 zones, 3 always occupied by others (which do not move here): new zones spread evenly
+    # Object 0 jumps uniformly to one of the 12 other free zones: over time it visits the 13
+    # zones the other three do not hold evenly (the chain's stationary law is uniform).
     seen = counts[counts > 0]
-    assert seen.size >= 13
-    assert seen.min() > 4000 / 13 * 0.7
+    assert seen.size == 13
+    assert stats.chisquare(seen).pvalue > 0.01
 
 
 def test_too_many_objects(arena):

@@ -16,7 +16,7 @@ from _events_helpers import certain_crossings, free_zone, freeze_crossings, simu
 from swarmmap.cli import main
 from swarmmap.config import load_config
 from swarmmap.errors import ConfigError
-from swarmmap.events.kernels import ZF_MTRIALS
+from swarmmap.events.kernels import ZF_TRIALS
 from swarmmap.memory import SEEN, STALE
 
 SPOT = ("event.forgetting=spot",)
@@ -138,7 +138,7 @@ def test_scheduled_spot_pass_forgets_and_broadcasts():
     assert sim._pending == {0: [(free, STALE, 7.0)]}
     assert (mem.w[free], mem.tau[free]) == (STALE, 7.0)
     # steps 3..6 held no spot pass: crossing trials with the miss rate
-    assert sim._zf[ZF_MTRIALS, free] == 4
+    assert sim._zf[ZF_TRIALS + 1, free] == 4  # (occupied-kind: miss-rate trials)
 
 
 def _run(args, tmp_path):

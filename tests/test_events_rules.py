@@ -283,7 +283,7 @@ def test_resolve_local_listener_in_range_of_one_of_two():
 
 
 def test_resolve_local_range_is_bernoulli_p_c_per_robot():
-    from swarmmap.events.draws import Geometric
+    from swarmmap.draws import Geometric
 
     gap = Geometric(np.random.default_rng(5), 0.3)
     counts = np.zeros(6)

@@ -16,7 +16,7 @@ import pytest
 from scipy import stats
 
 from _events_helpers import free_zone, simulation
-from swarmmap.events.draws import inverse_rate
+from swarmmap.draws import inverse_rate
 from swarmmap.events.kernels import ZF_INV
 from swarmmap.memory import SEEN, STALE
 

@@ -13,6 +13,7 @@ from collections.abc import Iterator
 
 import numpy as np
 
+from swarmmap.draws import Uniform
 from swarmmap.geometry import Arena, check_objects
 
 __all__ = ["Objects"]
@@ -39,16 +40,17 @@ class Objects:
         check_objects(arena, n_objects)
         self.arena = arena
         self.period_s = period_s
-        self._rng = rng
-        self._usable = np.flatnonzero(arena.zones.usable)
-        self._usable_list: list[int] = self._usable.tolist()  # relocate's scan: ints, not numpy
-        chosen = rng.choice(self._usable, size=n_objects, replace=False)
+        usable = np.flatnonzero(arena.zones.usable)
+        chosen = rng.choice(usable, size=n_objects, replace=False)
         self.zones: list[int] = [int(z) for z in chosen]
         self.phase_s: list[float] = (
             [float(p) for p in rng.uniform(0.0, period_s, size=n_objects)]
             if period_s is not None
             else []
         )
+        occupied = set(self.zones)
+        self._free = [int(z) for z in usable if z not in occupied]  # usable zones with no object
+        self._uniform = Uniform(rng)
 
     @property
     def n_objects(self) -> int:
@@ -77,12 +79,16 @@ class Objects:
             heapq.heappush(heap, (t + self.period_s, i))
 
     def relocate(self, i: int) -> tuple[int, int]:
-        """Move object i to a uniformly chosen free usable zone; returns (old, new) zones."""
-        occupied = set(self.zones)
-        free = [z for z in self._usable_list if z not in occupied]
+        """Move object i to a uniformly chosen free usable zone; returns (old, new) zones.
+
+        The chosen zone leaves the list of free zones and the old one takes its place there.
+        """
         old = self.zones[i]
+        free = self._free
         if not free:  # every usable zone is taken: the object stays where it is
             return old, old
-        new = free[int(self._rng.integers(len(free)))]
+        k = int(self._uniform() * len(free))
+        new = free[k]
+        free[k] = old
         self.zones[i] = new
         return old, new

@@ -5,8 +5,9 @@ and relocations drawn from geometric waiting times on a ``simpy.Environment`` in
 memories updated per event by :mod:`swarmmap.memory`. docs/event-backend.md describes the
 semantics, the lazy crossings and the ideal mode.
 
-Modules: :mod:`.zones` (per-zone probabilities), :mod:`.draws` (block draws), :mod:`.radio`
-(interference), :mod:`.simulation` (the state and handlers of one run).
+Modules: :mod:`.zones` (per-zone probabilities), :mod:`.radio` (interference),
+:mod:`.kernels` (the compiled hot paths), :mod:`.simulation` (the state and handlers of one
+run); block draws come from :mod:`swarmmap.draws`.
 """
 
 from __future__ import annotations

@@ -14,8 +14,8 @@ The state, as the kernels see it (every array is the simulation's own):
 - ``base[r, z]``: the last step whose crossings of z by robot r have been applied (``NEVER``
   for a zone whose crossings are scheduled as events).
 - ``zf[ZF_INV]``: per zone, 1 / -log(1 - p) of its lazy crossing probability p;
-  ``zf[ZF_ONES]``, ``zf[ZF_TRIALS]``, ``zf[ZF_MTRIALS]``: the lazily drawn crossings' tallies
-  (section :func:`settle`).
+  ``zf[ZF_ONES + kind]``, ``zf[ZF_TRIALS + kind]``: the lazily drawn crossings' tallies, by the
+  zone's kind (0 free, 1 occupied) when they happened (:func:`_settle`).
 - ``occupied[z]``: zone z holds an object.
 - ``lists[L_KNOWN, r, :list_n[L_KNOWN, r]]``: worker r's zones with w > 0 (local
   communication: the entries a meeting may tell); ``lists[L_LEARNED, r, ...]``: those it
@@ -31,7 +31,7 @@ from __future__ import annotations
 
 import numba
 
-from swarmmap.events.draws import NEVER
+from swarmmap.draws import NEVER
 from swarmmap.memory import SEEN, STALE, hear_entry, known_where, merge_into
 
 __all__ = [
@@ -47,7 +47,6 @@ __all__ = [
     "L_LEARNED",
     "N_COUNTS",
     "ZF_INV",
-    "ZF_MTRIALS",
     "ZF_ONES",
     "ZF_TRIALS",
     "hear",
@@ -60,7 +59,8 @@ __all__ = [
     "visit",
 ]
 
-ZF_INV, ZF_ONES, ZF_TRIALS, ZF_MTRIALS = 0, 1, 2, 3
+ZF_INV, ZF_ONES, ZF_TRIALS = 0, 1, 3
+"""Rows of ``zf``: inverse rates; last crossings (free, occupied); trials (free, occupied)."""
 L_KNOWN, L_LEARNED = 0, 1
 C_FORGETTING, C_EXP, C_UNIFORM, C_DB_N, C_KNOWN, C_CORRECT = 0, 1, 2, 3, 4, 5
 N_COUNTS = 6
@@ -94,14 +94,15 @@ def _settle(wt, base, zf, occupied, draws, counts, r0, r1, z0, z1, acc, spot, id
     matters: rule 2 sets w = 1 and tau = t whatever w was (if w > 0). The crossings before it,
     and those of an interval in which a crossing changes nothing, are each a Bernoulli(p) trial
     (``ZF_TRIALS``), counted binomially at the end of the run; ``ZF_ONES`` counts the intervals'
-    last crossings.
+    last crossings. Both are tallied by the zone's kind when they happened (row + 0: free, the
+    zone's crossing rate; row + 1: occupied, its miss rate).
 
     ``event.forgetting=zone``: a crossing changes nothing where w = 0, or (ideal mode) over an
     occupied zone. ``spot``: the lazy process of a free zone with w > 0 is its spot passes
     (rate ``sight``); an occupied zone, or w = 0, has no effect. In the normal mode a spot pass
     is a crossing: the steps before the last one are crossings with the zone's rate, the
-    ``back`` steps after it hold no spot pass and are crossings with the miss rate
-    (``ZF_MTRIALS``); in the ideal mode spot passes are independent of crossings (as the ideal
+    ``back`` steps after it hold no spot pass and are crossings with the miss rate (tallied as
+    occupied-kind trials); in the ideal mode spot passes are independent of crossings (as the ideal
     sightings are), so every step is a crossing trial with the zone's rate.
     """
     for r in range(r0, r1):
@@ -111,8 +112,9 @@ def _settle(wt, base, zf, occupied, draws, counts, r0, r1, z0, z1, acc, spot, id
                 continue
             base[r, z] = acc
             w = wt[0, r, z]
-            if w == 0.0 or ((spot or ideal) and occupied[z]):
-                zf[ZF_TRIALS, z] += span
+            kind = 1 if occupied[z] else 0
+            if w == 0.0 or ((spot or ideal) and kind):
+                zf[ZF_TRIALS + kind, z] += span
                 continue
             x = _draw(draws, counts, 0, C_EXP) * zf[ZF_INV, z]
             if x < span:
@@ -122,16 +124,16 @@ def _settle(wt, base, zf, occupied, draws, counts, r0, r1, z0, z1, acc, spot, id
                 wt[0, r, z] = STALE  # rule 2
                 wt[1, r, z] = acc - back
                 if spot and ideal:
-                    zf[ZF_TRIALS, z] += span
+                    zf[ZF_TRIALS + kind, z] += span
                 else:
-                    zf[ZF_ONES, z] += 1
-                    zf[ZF_TRIALS, z] += span - 1 - back
+                    zf[ZF_ONES + kind, z] += 1
+                    zf[ZF_TRIALS + kind, z] += span - 1 - back
                     if spot:
-                        zf[ZF_MTRIALS, z] += back
+                        zf[ZF_TRIALS + 1, z] += back
             elif spot and ideal:
-                zf[ZF_TRIALS, z] += span
+                zf[ZF_TRIALS + kind, z] += span
             elif spot:
-                zf[ZF_MTRIALS, z] += span
+                zf[ZF_TRIALS + 1, z] += span
 
 
 @numba.njit(cache=True)

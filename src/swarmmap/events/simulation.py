@@ -39,9 +39,9 @@ import simpy
 from simpy.core import StopSimulation
 from simpy.events import URGENT, Event, Timeout
 
+from swarmmap.draws import NEVER, Geometric, Uniform, inverse_rate
 from swarmmap.environment import Objects
 from swarmmap.events import kernels
-from swarmmap.events.draws import NEVER, Geometric, Uniform, inverse_rate
 from swarmmap.events.radio import resolve_global, resolve_local
 from swarmmap.events.zones import event_options, zone_rates
 from swarmmap.memory import SEEN, STALE, ArrayMemory, PerfectMemory
@@ -166,16 +166,13 @@ class Simulation:
 
         # Lazy crossings without detection: robot r's crossings of zone z up to step
         # base[r, z] have been applied; base = NEVER for a zone whose crossings are scheduled.
-        # Per zone, the kernels tally the crossings drawn lazily (kernels.settle); they are
-        # flushed into (kind, ring) totals when the zone's kind (free or occupied) changes.
+        # Per zone and kind (free, occupied), the kernels tally the crossings drawn lazily.
         self._base = np.zeros((n, nz), dtype=np.int64)
-        self._zf = np.zeros((4, nz))
+        self._zf = np.zeros((5, nz))
         self._lazy_p = [0.0] * nz
         for z in range(nz):
             self._set_lazy_rate(z)
         self._tick_last = [0] * (n * nz)  # scheduled spot passes: the last step accounted
-        self._ones_b = [[0] * rates.n_rings for _ in range(2)]
-        self._trials_b = [[0] * rates.n_rings for _ in range(2)]
         # Explicitly scheduled crossings (global communication, broadcast forgetting).
         self._active = [False] * (n * nz)
         self._cgen = [0] * (n * nz)
@@ -212,16 +209,6 @@ class Simulation:
             p = float(self.rates.sight[z] if self.spot else self.rates.cross[z])
         self._lazy_p[z] = p
         self._zf[kernels.ZF_INV, z] = inverse_rate(p)
-
-    def _flush_zone(self, z: int) -> None:
-        kind = 1 if self._objmask[z] else 0
-        j = self._ring[z]
-        zf = self._zf
-        self._ones_b[kind][j] += int(zf[kernels.ZF_ONES, z])
-        self._trials_b[kind][j] += int(zf[kernels.ZF_TRIALS, z])
-        # (spot: the miss-rate trials are occupied-kind trials of the ring, whatever the kind)
-        self._trials_b[1][j] += int(zf[kernels.ZF_MTRIALS, z])
-        zf[kernels.ZF_ONES :, z] = 0.0
 
     def _refill(self) -> None:
         """Top up the kernels' draws: the unused ones move to the front, new ones follow
@@ -322,7 +309,8 @@ class Simulation:
         which held none (normal mode: crossings with the miss rate; ideal: the zone's rate)."""
         gap = last - self._tick_last[idx]
         self._tick_last[idx] = last
-        self._zf[kernels.ZF_TRIALS if self.ideal else kernels.ZF_MTRIALS, z] += gap
+        kind = 1 if self._objmask[z] or not self.ideal else 0  # (normal: miss-rate trials)
+        self._zf[kernels.ZF_TRIALS + kind, z] += gap
 
     def _update_active(self, r: int, z: int, step: int, phase: float) -> None:
         """Global communication with broadcast forgetting: schedule the crossings of a zone
@@ -537,8 +525,6 @@ class Simulation:
         if lazy:
             self.settle_zone(old, acc)
             self.settle_zone(new, acc)
-        self._flush_zone(old)
-        self._flush_zone(new)
         self.obj_at[old], self.obj_at[new] = -1, i
         self._objmask[old], self._objmask[new] = False, True
         self._set_lazy_rate(old)
@@ -693,17 +679,17 @@ class Simulation:
                 for idx, active in enumerate(self._active):
                     if active:
                         self._spot_gap(idx, idx % nz, self.steps)
-        for z in range(self.n_zones):
-            self._flush_zone(z)
         rates = self.rates
         p_kind = (rates.ring_value(rates.cross), rates.ring_value(rates.miss))
         rng = self._streams.motion
         out = list(self.n_cross_ring)
         for kind in (0, 1):
+            ones = np.bincount(rates.ring, self._zf[kernels.ZF_ONES + kind], rates.n_rings)
+            trials = np.bincount(rates.ring, self._zf[kernels.ZF_TRIALS + kind], rates.n_rings)
             for j in range(rates.n_rings):
-                trials = self._trials_b[kind][j]
-                extra = int(rng.binomial(trials, p_kind[kind][j])) if trials else 0
-                out[j] += self._ones_b[kind][j] + extra
+                n = int(trials[j])
+                extra = int(rng.binomial(n, p_kind[kind][j])) if n else 0
+                out[j] += int(ones[j]) + extra
         return out
 
     def run(self, observe: Callable[[], None] | None = None) -> Outcome:
