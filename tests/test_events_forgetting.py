@@ -16,7 +16,7 @@ from _events_helpers import certain_crossings, free_zone, freeze_crossings, simu
 from swarmmap.cli import main
 from swarmmap.config import load_config
 from swarmmap.errors import ConfigError
-from swarmmap.events.kernels import ZF_TRIALS
+from swarmmap.events.kernels import C_PENDING, ZF_TRIALS
 from swarmmap.memory import SEEN, STALE
 
 SPOT = ("event.forgetting=spot",)
@@ -129,13 +129,13 @@ def test_scheduled_spot_pass_forgets_and_broadcasts():
     mem = sim.workers[0]
     mem.see(free, 2.0)
     mem.see(occupied, 2.0)
-    sim._pending.clear()
+    sim._counts[C_PENDING] = 0
     sim._update_active(0, free, 2, 0.5)
     sim._update_active(0, occupied, 2, 0.5)
     assert sim._active[free]
     assert not sim._active[occupied]
     assert sim.miss(0, free, 7) is False
-    assert sim._pending == {0: [(free, STALE, 7.0)]}
+    assert sim.pending_broadcasts() == {0: [(free, STALE, 7.0)]}
     assert (mem.w[free], mem.tau[free]) == (STALE, 7.0)
     # steps 3..6 held no spot pass: crossing trials with the miss rate
     assert sim._zf[ZF_TRIALS + 1, free] == 4  # (occupied-kind: miss-rate trials)

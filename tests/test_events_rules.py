@@ -15,10 +15,11 @@ from _events_helpers import (
     spec,
     streams,
 )
+from swarmmap.draws import inverse_rate
 from swarmmap.environment import Objects
 from swarmmap.events import simulate
-from swarmmap.events.kernels import L_LEARNED
-from swarmmap.events.radio import resolve_global, resolve_local
+from swarmmap.events.kernels import C_PENDING, L_LEARNED
+from swarmmap.events.radio import reach, resolve_global
 from swarmmap.events.simulation import RADIO
 from swarmmap.memory import SEEN, STALE, Memory
 
@@ -31,7 +32,7 @@ def test_sighting_is_rule_1_and_a_broadcast():
     assert sim.workers[1].w[z] == SEEN
     assert sim.workers[1].tau[z] == 7.0
     assert sim.known_zones(1) == [z]
-    assert sim._pending == {1: [(z, SEEN, 7.0)]}
+    assert sim.pending_broadcasts() == {1: [(z, SEEN, 7.0)]}
     assert sim.env.peek() == 7 + RADIO  # the step's broadcasts are resolved together
 
 
@@ -205,7 +206,7 @@ def test_relocation_moves_one_object_to_a_free_zone():
     assert sim.scenario.arena.zones.usable[after[0]]
     assert sim.obj_at[before[0]] == -1
     assert sim.obj_at[after[0]] == 0
-    assert sim._objmask.sum() == len(after)
+    assert sim._occupied.sum() == len(after)
     assert sim.workers[0].w.tolist() == w0.tolist()  # memories are not told of the move
     assert sim._sgen[0] == gen0  # same sighting rate P_s in every zone: the clock runs on
     assert sim.n_relocation == 1
@@ -272,24 +273,34 @@ def test_local_one_broadcaster_is_heard_within_range():
     assert sim.n_hearing == 6
 
 
-def test_resolve_local_listener_in_range_of_one_of_two():
+def _reach(senders, n, exp, inv_c=1.0, n_msgs=None):
+    """radio.reach on plain lists; returns (reach_n, reach_from, reach_msgs, in_range, used)."""
+    out = np.zeros((3, n), dtype=np.int64)
+    msgs = np.ones(n, dtype=np.int64) if n_msgs is None else np.asarray(n_msgs)
+    in_range, used = reach(
+        np.asarray(senders), len(senders), n, msgs, inv_c, np.asarray(exp, float), 0, *out
+    )
+    return *out.tolist(), in_range, used
+
+
+def test_local_reach_listener_in_range_of_one_of_two():
     # gaps over the other robots in order: broadcaster 0 -> (1, 2, 3), reaches 2 and 3
-    # (gaps 2, 1, then 5 past the end); broadcaster 1 -> (0, 2, 3), reaches 3 (gap 3, then 5)
-    gaps = iter([2, 1, 5, 3, 5])
-    rec = resolve_local([0, 1], 4, lambda: next(gaps))
-    assert rec.heard == [(2, 0)]
-    assert rec.jammed == [(3, 0), (3, 1)]
-    assert rec.in_range == 3
+    # (gaps 2, 1, then 5 past the end); broadcaster 1 -> (0, 2, 3), reaches 3 (gap 3, then 5).
+    # With inv_c = 1 a gap g is 1 + floor(E): E = g - 0.5.
+    gaps = [2, 1, 5, 3, 5]
+    n_r, frm, msgs, in_range, used = _reach([0, 1], 4, [g - 0.5 for g in gaps], n_msgs=[2, 3, 0, 0])
+    assert n_r == [0, 0, 1, 2]  # robot 2 hears broadcaster 0; robot 3 is jammed
+    assert frm[2] == 0
+    assert msgs[3] == 2 + 3  # the messages robot 3 loses
+    assert (in_range, used) == (3, len(gaps))
 
 
-def test_resolve_local_range_is_bernoulli_p_c_per_robot():
-    from swarmmap.draws import Geometric
-
-    gap = Geometric(np.random.default_rng(5), 0.3)
+def test_local_reach_is_bernoulli_p_c_per_robot():
+    rng = np.random.default_rng(5)
     counts = np.zeros(6)
     for _ in range(4000):
-        for r, _b in resolve_local([2], 6, gap).heard:
-            counts[r] += 1
+        n_r, *_ = _reach([2], 6, rng.standard_exponential(6), inverse_rate(0.3))
+        counts += n_r
     assert counts[2] == 0
     others = counts[[0, 1, 3, 4, 5]] / 4000
     assert np.all(np.abs(others - 0.3) < 4 * np.sqrt(0.3 * 0.7 / 4000))
@@ -331,15 +342,15 @@ def test_global_forgetting_broadcast_switch():
         )
         free = free_zone(sim)
         sim.workers[0].see(free, 2.0)
-        sim._pending.clear()
+        sim._counts[C_PENDING] = 0
         if broadcast:  # the entry's crossings are scheduled: the next one forgets and tells
             sim._update_active(0, free, 2, RADIO)
             assert sim.miss(0, free, 3) is False
-            assert sim._pending == {0: [(free, STALE, 3.0)]}
+            assert sim.pending_broadcasts() == {0: [(free, STALE, 3.0)]}
         else:
             certain_crossings(sim)
             sim.settle(0, free, 3)
-            assert sim._pending == {}
+            assert sim.pending_broadcasts() == {}
         assert sim.workers[0].w[free] == STALE
 
 

@@ -1,30 +1,34 @@
-"""The event backend's hot paths, compiled: lazy crossings, robot meetings, database meetings.
+"""The event backend's hot paths, compiled: lazy crossings, sightings, hearings, robot meetings,
+database meetings and the local radio.
 
-A Python handler pays ~0.1 us per attribute or numpy element it touches, and these three
-handlers touch dozens (a database meeting settles, merges and copies whole matrices): in
-Python they cost 5-20 bare simpy events each (docs/benchmarks.md). Here each is one numba call
-on arrays that :class:`~swarmmap.events.simulation.Simulation` shares with its Python code
-(views, not copies), so the simpy handler around it is most of an event's cost.
-
-The state, as the kernels see it (every array is the simulation's own):
+A Python handler pays ~0.1 us per attribute or numpy element it touches, and these handlers
+touch dozens (a database meeting settles, merges and copies whole matrices): in Python they
+cost 5-20 bare simpy events each (docs/benchmarks.md). Here each is one numba call on arrays
+that :class:`~swarmmap.events.simulation.Simulation` shares with its Python code (views, not
+copies), so the simpy handler around it is most of an event's cost. A call costs ~60 ns per
+array or flag passed, hence the few, packed arrays:
 
 - ``wt[0]``, ``wt[1]``: every worker's weights w and times tau, shape (robots, zones); the
-  workers' :class:`~swarmmap.memory.ArrayMemory` rows are views of them; ``db[0]``, ``db[1]``
-  the database's.
+  workers' :class:`~swarmmap.memory.ArrayMemory` rows are views of them. ``db[0]``, ``db[1]``:
+  the database's; ``db[2]``: its known zones (1.0) at its last :func:`score`.
 - ``base[r, z]``: the last step whose crossings of z by robot r have been applied (``NEVER``
   for a zone whose crossings are scheduled as events).
 - ``zf[ZF_INV]``: per zone, 1 / -log(1 - p) of its lazy crossing probability p;
   ``zf[ZF_ONES + kind]``, ``zf[ZF_TRIALS + kind]``: the lazily drawn crossings' tallies, by the
-  zone's kind (0 free, 1 occupied) when they happened (:func:`_settle`).
-- ``occupied[z]``: zone z holds an object.
-- ``lists[L_KNOWN, r, :list_n[L_KNOWN, r]]``: worker r's zones with w > 0 (local
+  zone's kind (0 free, 1 occupied) when they happened (:func:`_settle`); ``zf[ZF_OCCUPIED]``:
+  1.0 where a zone holds an object.
+- ``lists[L_KNOWN, r, :lists[L_KNOWN, r, -1]]``: worker r's zones with w > 0 (local
   communication: the entries a meeting may tell); ``lists[L_LEARNED, r, ...]``: those it
-  learned since its last database meeting; ``db_list[:counts[C_DB_N]]``: the database's.
+  learned since its last database meeting; ``lists[L_KNOWN, n_robots, ...]``: the database's.
 - ``draws[0]``, ``draws[1]``: standard exponential and uniform variates, consumed from
   ``counts[C_EXP]`` and ``counts[C_UNIFORM]`` on; every kernel returns (bit ``LOW``) when fewer
   than one call's worth are left, and the simulation then refills them from its streams.
-- ``counts[C_FORGETTING]``: forgettings so far; ``counts[C_KNOWN]``, ``counts[C_CORRECT]``: the
-  database's known zones and correct ones at its last :func:`score`.
+- ``pending[:counts[C_PENDING]]``: the step's broadcasts, one row (robot, zone, w, tau) each.
+- ``counts[C_FORGETTING]`` and ``C_BROADCAST``, ``C_SENDING``, ``C_IN_RANGE``, ``C_HEARING``,
+  ``C_LOST``: event counts so far; ``counts[C_KNOWN]``, ``counts[C_CORRECT]``: the database's
+  known zones and correct ones at its last :func:`score`.
+- ``mode``: the run's switches as bits, ``SPOT`` (``event.forgetting=spot``), ``IDEAL``,
+  ``LOCAL`` (local communication), and per call ``CROSSING`` (:func:`sight`).
 """
 
 from __future__ import annotations
@@ -32,25 +36,46 @@ from __future__ import annotations
 import numba
 
 from swarmmap.draws import NEVER
+from swarmmap.events.radio import reach
 from swarmmap.memory import SEEN, STALE, hear_entry, known_where, merge_into
 
 __all__ = [
     "CHANGED",
+    "CROSSING",
+    "C_BROADCAST",
     "C_CORRECT",
-    "C_DB_N",
     "C_EXP",
     "C_FORGETTING",
+    "C_HEARING",
+    "C_IN_RANGE",
     "C_KNOWN",
+    "C_LOST",
+    "C_NEED",
+    "C_PENDING",
+    "C_SENDING",
     "C_UNIFORM",
+    "FIRST",
+    "IDEAL",
+    "LOCAL",
     "LOW",
     "L_KNOWN",
     "L_LEARNED",
+    "NEED",
     "N_COUNTS",
+    "P_ROBOT",
+    "P_TAU",
+    "P_W",
+    "P_ZONE",
+    "SPOT",
     "ZF_INV",
+    "ZF_OCCUPIED",
     "ZF_ONES",
+    "ZF_ROWS",
     "ZF_TRIALS",
     "hear",
     "meet",
+    "queue",
+    "radio_local",
     "score",
     "settle",
     "settle_column",
@@ -59,18 +84,27 @@ __all__ = [
     "visit",
 ]
 
-ZF_INV, ZF_ONES, ZF_TRIALS = 0, 1, 3
-"""Rows of ``zf``: inverse rates; last crossings (free, occupied); trials (free, occupied)."""
+ZF_INV, ZF_ONES, ZF_TRIALS, ZF_OCCUPIED, ZF_ROWS = 0, 1, 3, 5, 6
+"""Rows of ``zf``: inverse rates; last crossings (free, occupied); trials (free, occupied);
+occupied zones; how many rows."""
 L_KNOWN, L_LEARNED = 0, 1
-C_FORGETTING, C_EXP, C_UNIFORM, C_DB_N, C_KNOWN, C_CORRECT = 0, 1, 2, 3, 4, 5
-N_COUNTS = 6
-LOW, CHANGED = 1, 2
-"""Bits of a kernel's return value: refill the draws; the database's weights changed."""
+C_FORGETTING, C_EXP, C_UNIFORM, C_KNOWN, C_CORRECT = 0, 1, 2, 3, 4
+C_PENDING, C_BROADCAST, C_SENDING, C_IN_RANGE, C_HEARING, C_LOST, C_NEED = 5, 6, 7, 8, 9, 10, 11
+N_COUNTS = 12
+SPOT, IDEAL, LOCAL, CROSSING = 1, 2, 4, 8
+"""Bits of ``mode``."""
+LOW, CHANGED, FIRST, NEED = 1, 2, 4, 8
+"""Bits of a kernel's return value: refill the draws; the database's weights changed; the
+step's first broadcast was queued; too few draws left to start (``counts[C_NEED]`` are needed,
+and nothing was done)."""
+P_ROBOT, P_ZONE, P_W, P_TAU = 0, 1, 2, 3
+"""Columns of ``pending``: the step's broadcasts (robot, zone, w, tau), in order."""
 
 
 @numba.njit(cache=True, inline="always")
 def _low(wt, draws, counts) -> int:
-    """LOW when a call could run out of draws (at most max(robots, zones) + 4 per call)."""
+    """LOW when a call could run out of draws (at most max(robots, zones) + 4 per call, but
+    for :func:`radio_local`, which asks for what it needs)."""
     margin = max(wt.shape[1], wt.shape[2]) + 4
     left = draws.shape[1] - max(counts[C_EXP], counts[C_UNIFORM])
     return LOW if left < margin else 0
@@ -84,7 +118,7 @@ def _draw(draws, counts, row, slot) -> float:
 
 
 @numba.njit(cache=True)
-def _settle(wt, base, zf, occupied, draws, counts, r0, r1, z0, z1, acc, spot, ideal) -> None:
+def _settle(wt, base, zf, draws, counts, r0, r1, z0, z1, acc, mode) -> None:
     """Apply robot r's crossings of zone z without detection up to step ``acc``, for every r in
     r0..r1-1 and z in z0..z1-1 (one loop: an inlined call per entry would cost ~60 ns).
 
@@ -105,6 +139,7 @@ def _settle(wt, base, zf, occupied, draws, counts, r0, r1, z0, z1, acc, spot, id
     occupied-kind trials); in the ideal mode spot passes are independent of crossings (as the ideal
     sightings are), so every step is a crossing trial with the zone's rate.
     """
+    spot, ideal = (mode & SPOT) != 0, (mode & IDEAL) != 0
     for r in range(r0, r1):
         for z in range(z0, z1):
             span = acc - base[r, z]
@@ -112,7 +147,7 @@ def _settle(wt, base, zf, occupied, draws, counts, r0, r1, z0, z1, acc, spot, id
                 continue
             base[r, z] = acc
             w = wt[0, r, z]
-            kind = 1 if occupied[z] else 0
+            kind = 1 if zf[ZF_OCCUPIED, z] else 0
             if w == 0.0 or ((spot or ideal) and kind):
                 zf[ZF_TRIALS + kind, z] += span
                 continue
@@ -137,158 +172,200 @@ def _settle(wt, base, zf, occupied, draws, counts, r0, r1, z0, z1, acc, spot, id
 
 
 @numba.njit(cache=True)
-def settle(wt, base, zf, occupied, draws, counts, r, z, acc, spot, ideal) -> int:
+def settle(wt, base, zf, draws, counts, r, z, acc, mode) -> int:
     """:func:`_settle` for one entry; returns ``LOW`` or 0."""
-    _settle(wt, base, zf, occupied, draws, counts, r, r + 1, z, z + 1, acc, spot, ideal)
+    _settle(wt, base, zf, draws, counts, r, r + 1, z, z + 1, acc, mode)
     return _low(wt, draws, counts)
 
 
 @numba.njit(cache=True)
-def settle_row(wt, base, zf, occupied, draws, counts, r, acc, spot, ideal) -> int:
+def settle_row(wt, base, zf, draws, counts, r, acc, mode) -> int:
     """:func:`_settle` for every zone of robot r."""
-    _settle(wt, base, zf, occupied, draws, counts, r, r + 1, 0, wt.shape[2], acc, spot, ideal)
+    _settle(wt, base, zf, draws, counts, r, r + 1, 0, wt.shape[2], acc, mode)
     return _low(wt, draws, counts)
 
 
 @numba.njit(cache=True)
-def settle_column(wt, base, zf, occupied, draws, counts, z, acc, spot, ideal) -> int:
+def settle_column(wt, base, zf, draws, counts, z, acc, mode) -> int:
     """:func:`_settle` for every robot's entry of zone z (before an object moves in or out)."""
-    _settle(wt, base, zf, occupied, draws, counts, 0, wt.shape[1], z, z + 1, acc, spot, ideal)
+    _settle(wt, base, zf, draws, counts, 0, wt.shape[1], z, z + 1, acc, mode)
     return _low(wt, draws, counts)
 
 
 @numba.njit(cache=True, inline="always")
-def _note(lists, list_n, r, z) -> None:
+def _note(lists, r, z) -> None:
     """Zone z, new to worker r (its w was 0), joins r's lists (local communication)."""
     for kind in (L_KNOWN, L_LEARNED):
-        lists[kind, r, list_n[kind, r]] = z
-        list_n[kind, r] += 1
+        lists[kind, r, lists[kind, r, -1]] = z
+        lists[kind, r, -1] += 1
 
 
 @numba.njit(cache=True, inline="always")
-def _hear(wt, lists, list_n, r, z, w_told, tau_told, local, perfect) -> None:
-    """Rule 3 for robot r, told (z, w', tau'); under local communication z joins its lists if
-    new to it."""
-    if local and wt[0, r, z] == 0.0:  # tau' >= 1 > 0 = tau: the entry will change
-        _note(lists, list_n, r, z)
-    hear_entry(wt[0, r], wt[1, r], z, w_told, tau_told, perfect)
+def _hear(wt, lists, r, z, w_told, tau_told, mode) -> None:
+    """Rule 3 for robot r, told (z, w', tau') (perfect learning in the ideal mode); under local
+    communication z joins its lists if new to it."""
+    if (mode & LOCAL) and wt[0, r, z] == 0.0:  # tau' >= 1 > 0 = tau: the entry will change
+        _note(lists, r, z)
+    hear_entry(wt[0, r], wt[1, r], z, w_told, tau_told, (mode & IDEAL) != 0)
+
+
+@numba.njit(cache=True, inline="always")
+def _queue(pending, counts, r, z, w, tau) -> int:
+    """Queue the broadcast (z, w, tau) of robot r; ``FIRST`` if it is the step's first."""
+    k = counts[C_PENDING]
+    pending[k, P_ROBOT] = r
+    pending[k, P_ZONE] = z
+    pending[k, P_W] = w
+    pending[k, P_TAU] = tau
+    counts[C_PENDING] = k + 1
+    counts[C_BROADCAST] += 1
+    return FIRST if k == 0 else 0
 
 
 @numba.njit(cache=True)
-def sight(
-    wt, base, zf, occupied, lists, list_n, draws, counts, r, z, step, crossing, local, spot, ideal
-) -> int:
-    """Robot r passes over the patch in zone z at ``step``: rule 1. ``crossing``: the sighting is
-    the step's crossing of z (lazy crossings, normal mode), so the misses before it are settled
-    first and the zone's lazy crossings go on from this step. Returns ``LOW`` or 0."""
-    if crossing:
-        _settle(wt, base, zf, occupied, draws, counts, r, r + 1, z, z + 1, step - 1, spot, ideal)
+def queue(pending, counts, r, z, w, tau) -> int:
+    """:func:`_queue`, for the broadcasts made in Python (global forgetting)."""
+    return _queue(pending, counts, r, z, w, tau)
+
+
+@numba.njit(cache=True)
+def sight(wt, base, zf, lists, draws, counts, pending, r, z, step, mode) -> int:
+    """Robot r passes over the patch in zone z at ``step``: rule 1, and it broadcasts
+    (z, 99, step). ``CROSSING`` in ``mode``: the sighting is the step's crossing of z (lazy
+    crossings, normal mode), so the misses before it are settled first and the zone's lazy
+    crossings go on from this step. Returns ``LOW`` | ``FIRST`` bits."""
+    if mode & CROSSING:
+        _settle(wt, base, zf, draws, counts, r, r + 1, z, z + 1, step - 1, mode)
         if base[r, z] != NEVER:  # (NEVER: the zone's crossings are scheduled events)
             base[r, z] = step
-    if local and wt[0, r, z] == 0.0:
-        _note(lists, list_n, r, z)
+    if (mode & LOCAL) and wt[0, r, z] == 0.0:
+        _note(lists, r, z)
     wt[0, r, z] = SEEN
     wt[1, r, z] = step
+    return _low(wt, draws, counts) | _queue(pending, counts, r, z, SEEN, step)
+
+
+@numba.njit(cache=True)
+def hear(wt, base, zf, lists, draws, counts, r, z, w_told, tau_told, step, mode) -> int:
+    """Robot r hears (z, w', tau') broadcast in ``step``: its entry is settled, then rule 3.
+    Returns ``LOW`` or 0."""
+    _settle(wt, base, zf, draws, counts, r, r + 1, z, z + 1, step, mode)
+    _hear(wt, lists, r, z, w_told, tau_told, mode)
     return _low(wt, draws, counts)
 
 
 @numba.njit(cache=True)
-def hear(
-    wt,
-    base,
-    zf,
-    occupied,
-    lists,
-    list_n,
-    draws,
-    counts,
-    r,
-    z,
-    w_told,
-    tau_told,
-    step,
-    local,
-    spot,
-    ideal,
-) -> int:
-    """Robot r hears (z, w', tau') broadcast in ``step``: its entry is settled, then rule 3
-    (perfect learning in the ideal mode). Returns ``LOW`` or 0."""
-    _settle(wt, base, zf, occupied, draws, counts, r, r + 1, z, z + 1, step, spot, ideal)
-    _hear(wt, lists, list_n, r, z, w_told, tau_told, local, ideal)
-    return _low(wt, draws, counts)
-
-
-@numba.njit(cache=True)
-def meet(wt, base, zf, occupied, lists, list_n, draws, counts, i, j, step, spot, ideal) -> int:
+def meet(wt, base, zf, lists, draws, counts, i, j, step, mode) -> int:
     """Robots i and j meet (section 2.3, local communication): each tells the other one entry
     chosen uniformly among its w > 0 ones (point to point, never lost); both are chosen, and
     settled, before either is heard. Returns ``LOW`` or 0."""
     tau = wt[1]
-    n_i, n_j = list_n[L_KNOWN, i], list_n[L_KNOWN, j]
+    n_i, n_j = lists[L_KNOWN, i, -1], lists[L_KNOWN, j, -1]
     zi = zj = -1
     wi = ti = wj = tj = 0.0
     if n_i:
         zi = lists[L_KNOWN, i, int(_draw(draws, counts, 1, C_UNIFORM) * n_i)]
-        _settle(wt, base, zf, occupied, draws, counts, i, i + 1, zi, zi + 1, step, spot, ideal)
+        _settle(wt, base, zf, draws, counts, i, i + 1, zi, zi + 1, step, mode)
         wi, ti = wt[0, i, zi], tau[i, zi]
     if n_j:
         zj = lists[L_KNOWN, j, int(_draw(draws, counts, 1, C_UNIFORM) * n_j)]
-        _settle(wt, base, zf, occupied, draws, counts, j, j + 1, zj, zj + 1, step, spot, ideal)
+        _settle(wt, base, zf, draws, counts, j, j + 1, zj, zj + 1, step, mode)
         wj, tj = wt[0, j, zj], tau[j, zj]
     # A hearer's lazy crossings only raise its tau: if the told tau is not above the stored
     # one, the news is old whatever they were, and the entry need not be settled yet.
     if n_i and ti > tau[j, zi]:
-        _settle(wt, base, zf, occupied, draws, counts, j, j + 1, zi, zi + 1, step, spot, ideal)
-        _hear(wt, lists, list_n, j, zi, wi, ti, True, ideal)
+        _settle(wt, base, zf, draws, counts, j, j + 1, zi, zi + 1, step, mode)
+        _hear(wt, lists, j, zi, wi, ti, mode)
     if n_j and tj > tau[i, zj]:
-        _settle(wt, base, zf, occupied, draws, counts, i, i + 1, zj, zj + 1, step, spot, ideal)
-        _hear(wt, lists, list_n, i, zj, wj, tj, True, ideal)
+        _settle(wt, base, zf, draws, counts, i, i + 1, zj, zj + 1, step, mode)
+        _hear(wt, lists, i, zj, wj, tj, mode)
     return _low(wt, draws, counts)
 
 
 @numba.njit(cache=True)
-def score(db, occupied, db_mask, counts) -> None:
-    """The database's known zones (``db_mask``), their number and the correct ones among them
+def score(db, zf, counts) -> None:
+    """The database's known zones (``db[2]``), their number and the correct ones among them
     (``counts[C_KNOWN]``, ``counts[C_CORRECT]``): objects whose current zone is known."""
-    n_known = known_where(db[0], db_mask)
+    n_known = known_where(db[0], db[2])
     correct = 0
     if n_known > 0:
-        for z in range(db_mask.shape[0]):
-            if db_mask[z] and occupied[z]:
+        for z in range(db.shape[1]):
+            if db[2, z] and zf[ZF_OCCUPIED, z]:
                 correct += 1
     counts[C_KNOWN] = max(n_known, 0)
     counts[C_CORRECT] = correct
 
 
 @numba.njit(cache=True)
-def visit(
-    wt, base, zf, occupied, lists, list_n, db, db_list, db_mask, draws, counts, r, step, spot, ideal
-) -> int:
+def visit(wt, base, zf, lists, db, draws, counts, r, step, mode) -> int:
     """Robot r meets the database (section 2.3, local communication): the database merges r's
     matrices with rule 3 entry by entry (perfect learning in the ideal mode), and r leaves with
     a copy of the database's, and of its known zones. Returns ``LOW`` | ``CHANGED`` bits; when
     the database changed its :func:`score` is in ``counts``."""
-    _ = settle_row(wt, base, zf, occupied, draws, counts, r, step, spot, ideal)
+    _settle(wt, base, zf, draws, counts, r, r + 1, 0, wt.shape[2], step, mode)
     # The worker's w > 0 zones are the database's at its last visit (a subset of the database's
     # now) and those it learned since: only these can be new to the database. They are written
     # after its list, and kept if the merge changes anything.
-    n_db = counts[C_DB_N]
+    db_list = lists[L_KNOWN, wt.shape[1]]
+    n_db = db_list[-1]
     k = n_db
-    for m in range(list_n[L_LEARNED, r]):
+    for m in range(lists[L_LEARNED, r, -1]):
         z = lists[L_LEARNED, r, m]
         if db[0, z] == 0.0:
             db_list[k] = z
             k += 1
-    changed = merge_into(db[0], db[1], wt[0, r], wt[1, r], ideal)
+    changed = merge_into(db[0], db[1], wt[0, r], wt[1, r], (mode & IDEAL) != 0)
     out = _low(wt, draws, counts)
     if changed:
         n_db = k
-        counts[C_DB_N] = k
-        score(db, occupied, db_mask, counts)
+        db_list[-1] = k
+        score(db, zf, counts)
         out |= CHANGED
     wt[0, r, :] = db[0]
     wt[1, r, :] = db[1]
     lists[L_KNOWN, r, :n_db] = db_list[:n_db]
-    list_n[L_KNOWN, r] = n_db
-    list_n[L_LEARNED, r] = 0
+    lists[L_KNOWN, r, -1] = n_db
+    lists[L_LEARNED, r, -1] = 0
     return out
+
+
+@numba.njit(cache=True)
+def radio_local(wt, base, zf, lists, draws, counts, pending, scratch, step, inv_c, mode) -> int:
+    """Deliver the step's broadcasts under local communication, or lose them to interference
+    (:mod:`swarmmap.events.radio`): a robot within range of exactly one broadcaster, and not
+    broadcasting itself, hears its messages in order (settle, then rule 3); the others within
+    range lose them. ``scratch`` is (5, robots) of work space. Returns ``LOW`` or ``NEED``."""
+    n = wt.shape[1]
+    m = counts[C_PENDING]
+    senders, n_msgs, reach_n, reach_from, reach_msgs = scratch
+    n_msgs[:] = 0
+    n_senders = 0
+    for k in range(m):
+        b = int(pending[k, P_ROBOT])
+        if n_msgs[b] == 0:
+            senders[n_senders] = b
+            n_senders += 1
+        n_msgs[b] += 1
+    if draws.shape[1] - counts[C_EXP] < n_senders * n:
+        counts[C_NEED] = n_senders * n
+        return NEED
+    counts[C_PENDING] = 0
+    in_range, at = reach(
+        senders, n_senders, n, n_msgs, inv_c, draws[0], counts[C_EXP], reach_n, reach_from,
+        reach_msgs,
+    )  # fmt: skip
+    counts[C_EXP] = at
+    counts[C_SENDING] += n_senders
+    counts[C_IN_RANGE] += in_range
+    for r in range(n):
+        if reach_n[r] == 1 and n_msgs[r] == 0:
+            b = reach_from[r]
+            for k in range(m):
+                if int(pending[k, P_ROBOT]) == b:
+                    z = int(pending[k, P_ZONE])
+                    _settle(wt, base, zf, draws, counts, r, r + 1, z, z + 1, step, mode)
+                    _hear(wt, lists, r, z, pending[k, P_W], pending[k, P_TAU], mode)
+                    counts[C_HEARING] += 1
+        elif reach_n[r]:
+            counts[C_LOST] += reach_msgs[r]
+    return _low(wt, draws, counts)

@@ -10,67 +10,52 @@ communication, forgettings) are known:
 - global: every robot and the database hear every message of the step's broadcaster when
   exactly one robot broadcasts; two or more broadcasting robots jam each other and every
   message of the step is lost.
+
+:func:`reach` is compiled: the event backend's radio kernel
+(:func:`swarmmap.events.kernels.radio_local`) calls it once per step with broadcasts.
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
-from dataclasses import dataclass, field
+from collections.abc import Sequence
 
-__all__ = ["Reception", "resolve_global", "resolve_local"]
+import numba
+
+__all__ = ["reach", "resolve_global"]
 
 
-@dataclass
-class Reception:
-    """The outcome of one step's broadcasts.
+@numba.njit(cache=True)
+def reach(senders, n_senders, n_robots, n_msgs, inv_c, exp, at, reach_n, reach_from, reach_msgs):
+    """Local radio: the robots within range of each of ``senders[:n_senders]``, in that order.
 
-    Attributes
-    ----------
-    heard
-        (listener, broadcaster) pairs: the listener hears every message of the broadcaster.
-    in_range
-        (broadcaster, robot) pairs within radio range (local), for the measured P_c.
-    jammed
-        (listener, broadcaster) pairs within range whose messages were lost to interference.
+    The robots within range of a broadcaster, each independently with probability P_c, are
+    found by skipping from one to the next over the other robots in order 0..n-1: the gaps of a
+    Bernoulli sequence are Geometric(P_c), 1 + floor(E * inv_c) with E standard exponential
+    (``exp[at:]``) and inv_c = 1 / -log(1 - P_c); a few draws per broadcast instead of one per
+    robot, and at most ``n_robots`` per broadcaster.
+
+    Fills, per robot r: ``reach_n[r]`` the broadcasters it is within range of,
+    ``reach_from[r]`` the last of them, ``reach_msgs[r]`` their messages (``n_msgs`` per
+    robot). Returns (pairs in range, index of the next unused variate in ``exp``).
     """
-
-    heard: list[tuple[int, int]] = field(default_factory=list)
-    in_range: int = 0
-    jammed: list[tuple[int, int]] = field(default_factory=list)
-
-
-def resolve_local(broadcasters: Sequence[int], n_robots: int, gap: Callable[[], int]) -> Reception:
-    """Local radio (module docstring).
-
-    ``gap`` draws Geometric(P_c) variates: the robots within range of a broadcaster, each
-    independently with probability P_c, are found by skipping from one to the next (the gaps
-    of a Bernoulli sequence are geometric), over the other robots in order 0..n-1; a few draws
-    per broadcast instead of one per robot. Broadcasters are taken in the given order.
-    """
-    out = Reception()
-    if len(broadcasters) == 1:
-        b = broadcasters[0]
-        k = gap() - 1
-        while k < n_robots - 1:
-            out.heard.append((k + (k >= b), b))
-            k += gap()
-        out.in_range = len(out.heard)
-        return out
-    sending = set(broadcasters)
-    reach: dict[int, list[int]] = {}
-    for b in broadcasters:
-        k = gap() - 1
-        while k < n_robots - 1:
-            reach.setdefault(k + (k >= b), []).append(b)
-            out.in_range += 1
-            k += gap()
-    for r in sorted(reach):
-        heard_from = reach[r]
-        if len(heard_from) == 1 and r not in sending:
-            out.heard.append((r, heard_from[0]))
-        else:
-            out.jammed.extend((r, b) for b in heard_from)
-    return out
+    reach_n[:n_robots] = 0
+    reach_msgs[:n_robots] = 0
+    in_range = 0
+    for s in range(n_senders):
+        b = senders[s]
+        k = -1
+        while True:
+            x = exp[at] * inv_c
+            at += 1
+            if x >= n_robots - 2 - k:  # the next one, k + 1 + floor(x), is past the last
+                break
+            k += 1 + int(x)
+            r = k + 1 if k >= b else k
+            reach_n[r] += 1
+            reach_from[r] = b
+            reach_msgs[r] += n_msgs[b]
+            in_range += 1
+    return in_range, at
 
 
 def resolve_global(broadcasters: Sequence[int]) -> bool:

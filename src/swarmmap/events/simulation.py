@@ -42,9 +42,9 @@ from simpy.events import URGENT, Event, Timeout
 from swarmmap.draws import NEVER, Geometric, Uniform, inverse_rate
 from swarmmap.environment import Objects
 from swarmmap.events import kernels
-from swarmmap.events.radio import resolve_global, resolve_local
+from swarmmap.events.radio import resolve_global
 from swarmmap.events.zones import event_options, zone_rates
-from swarmmap.memory import SEEN, STALE, ArrayMemory, PerfectMemory
+from swarmmap.memory import STALE, ArrayMemory, PerfectMemory
 from swarmmap.scenario import Scenario, Streams
 from swarmmap.trace import DatabaseTrace, Outcome
 
@@ -78,6 +78,11 @@ EVENT_TYPES = (
     "relocation",
 )
 """The event counts of a run (docs/event-backend.md defines each)."""
+
+
+def _count(slot: int, doc: str) -> property:
+    """A read-only event count kept by the kernels in ``Simulation._counts[slot]``."""
+    return property(lambda self: int(self._counts[slot]), doc=doc)
 
 
 def accounted(step: int, phase: float) -> int:
@@ -125,24 +130,36 @@ class Simulation:
             self.obj_at[z] = i
         # The state the compiled kernels share with this class (views, not copies): see
         # swarmmap.events.kernels for the layout.
+        self._mode = (
+            (kernels.SPOT if self.spot else 0)
+            | (kernels.IDEAL if self.ideal else 0)
+            | (kernels.LOCAL if self.local else 0)
+        )
         self._wt = np.zeros((2, n, nz))
         self._w, self._tau = self._wt  # every worker's w and tau, one row per robot
-        self._db = np.zeros((2, nz))
+        self._db = np.zeros((3, nz))  # the database's w, tau and known zones
         memory = PerfectMemory if self.ideal else ArrayMemory
         self.database = memory(nz)
-        self.database.w, self.database.tau = self._db
+        self.database.w, self.database.tau = self._db[0], self._db[1]
         self.workers = [memory(nz) for _ in range(n)]
         for r, mem in enumerate(self.workers):
             mem.w, mem.tau = self._w[r], self._tau[r]
-        self._objmask = np.zeros(nz, dtype=bool)
-        self._objmask[self.objects.zones] = True
+        # Lazy crossings without detection: robot r's crossings of zone z up to step
+        # base[r, z] have been applied; base = NEVER for a zone whose crossings are scheduled.
+        # Per zone and kind (free, occupied), the kernels tally the crossings drawn lazily.
+        self._base = np.zeros((n, nz), dtype=np.int64)
+        self._zf = np.zeros((kernels.ZF_ROWS, nz))
+        self._occupied = self._zf[kernels.ZF_OCCUPIED]
+        self._occupied[self.objects.zones] = 1.0
         # Local communication: every worker's zones with w > 0 (a meeting tells one of them)
-        # and those learned since its last database meeting; the database's.
-        self._lists = np.zeros((2, n, nz), dtype=np.int64)
-        self._list_n = np.zeros((2, n), dtype=np.int64)
-        self._db_list = np.zeros(nz, dtype=np.int64)
-        self._db_mask = np.zeros(nz, dtype=bool)
+        # and those learned since its last database meeting; the database's (row n).
+        self._lists = np.zeros((2, n + 1, nz + 1), dtype=np.int64)
         self._counts = np.zeros(kernels.N_COUNTS, dtype=np.int64)
+        # The step's broadcasts: each robot sees at most every object, and (global
+        # communication) forgets at most every zone, in one step.
+        self._pending = np.zeros((n * (self.n_objects + nz) + 1, 4))
+        self._scratch = np.zeros((5, n), dtype=np.int64)  # the radio kernel's work space
+        self._inv_c = inverse_rate(prim.p_c)
         self._draws = np.zeros((2, max(4096, 8 * (max(n, nz) + 4))))
         self._counts[kernels.C_EXP] = self._counts[kernels.C_UNIFORM] = self._draws.shape[1]
         self.trace = DatabaseTrace(self.n_objects)
@@ -164,11 +181,6 @@ class Simulation:
         self._see = rates.see.tolist()
         self._sight_p = rates.sight.tolist()
 
-        # Lazy crossings without detection: robot r's crossings of zone z up to step
-        # base[r, z] have been applied; base = NEVER for a zone whose crossings are scheduled.
-        # Per zone and kind (free, occupied), the kernels tally the crossings drawn lazily.
-        self._base = np.zeros((n, nz), dtype=np.int64)
-        self._zf = np.zeros((5, nz))
         self._lazy_p = [0.0] * nz
         for z in range(nz):
             self._set_lazy_rate(z)
@@ -177,7 +189,6 @@ class Simulation:
         self._active = [False] * (n * nz)
         self._cgen = [0] * (n * nz)
         self._sgen = [0] * (n * self.n_objects)
-        self._pending: dict[int, list[tuple[int, float, float]]] = {}
         self._relocations: Iterator[tuple[float, int]] = iter(())
         self._stopping = False
         self._stop_step = 0
@@ -186,12 +197,7 @@ class Simulation:
         self.n_sighting = 0
         self.n_meeting = 0
         self.n_db = 0
-        self.n_broadcast = 0
-        self.n_lost = 0
-        self.n_hearing = 0
         self.n_relocation = 0
-        self.n_sending = 0
-        self.n_in_range = 0
 
     # ------------------------------------------------------------------ helpers
 
@@ -203,104 +209,81 @@ class Simulation:
         return src
 
     def _set_lazy_rate(self, z: int) -> None:
-        if self._objmask[z]:
+        if self._occupied[z]:
             p = float(self.rates.miss[z])
         else:  # spot: the lazily drawn process of a free zone is its spot passes
             p = float(self.rates.sight[z] if self.spot else self.rates.cross[z])
         self._lazy_p[z] = p
         self._zf[kernels.ZF_INV, z] = inverse_rate(p)
 
-    def _refill(self) -> None:
-        """Top up the kernels' draws: the unused ones move to the front, new ones follow
-        (exponentials from the motion stream, uniforms from the radio stream)."""
-        size = self._draws.shape[1]
+    def _refill(self, need: int = 0) -> None:
+        """Top up the kernels' draws: the unused ones first, new ones after (exponentials from
+        the motion stream, uniforms from the radio stream). ``need``: a kernel asked for that
+        many; the buffers grow to twice that if they must."""
+        size = max(self._draws.shape[1], 2 * need)
+        fresh = np.empty((2, size))
         for row, slot, draw in (
             (0, kernels.C_EXP, self._streams.motion.standard_exponential),
             (1, kernels.C_UNIFORM, self._streams.radio.random),
         ):
-            used = int(self._counts[slot])
-            buf = self._draws[row]
-            buf[: size - used] = buf[used:]
-            buf[size - used :] = draw(used)
+            left = self._draws[row, int(self._counts[slot]) :]
+            fresh[row, : left.size] = left
+            fresh[row, left.size :] = draw(size - left.size)
             self._counts[slot] = 0
+        self._draws = fresh
 
     def _timer(self, t: float, callback, value) -> None:  # type: ignore[no-untyped-def]
         Timeout(self.env, t - self.env._now, value).callbacks.append(callback)
 
-    @property
-    def n_forgetting(self) -> int:
-        """Forgettings so far: rule 2 turning a weight above 1 into 1."""
-        return int(self._counts[kernels.C_FORGETTING])
+    n_forgetting = _count(kernels.C_FORGETTING, "Rule 2 turning a weight above 1 into 1.")
+    n_broadcast = _count(kernels.C_BROADCAST, "Messages broadcast.")
+    n_lost = _count(kernels.C_LOST, "(listener, message) pairs lost to interference.")
+    n_hearing = _count(kernels.C_HEARING, "(listener, message) pairs heard.")
+    n_sending = _count(kernels.C_SENDING, "(step, broadcasting robot) pairs, local radio.")
+    n_in_range = _count(kernels.C_IN_RANGE, "(broadcaster, robot within range) pairs.")
 
     def known_zones(self, r: int, kind: int = kernels.L_KNOWN) -> list[int]:
         """Worker r's zones with w > 0 (local communication), or (``kind=L_LEARNED``) those it
         learned since its last database meeting."""
-        return self._lists[kind, r, : self._list_n[kind, r]].tolist()
+        row = self._lists[kind, r]
+        return row[: row[-1]].tolist()
 
     def set_known_zones(self, r: int, zones: list[int], kind: int = kernels.L_KNOWN) -> None:
         """Set one of worker r's lists (tests build memories by hand)."""
-        self._lists[kind, r, : len(zones)] = zones
-        self._list_n[kind, r] = len(zones)
+        row = self._lists[kind, r]
+        row[: len(zones)] = zones
+        row[-1] = len(zones)
 
     @property
     def db_known(self) -> list[int]:
         """The database's zones with w > 0 (local communication)."""
-        return self._db_list[: self._counts[kernels.C_DB_N]].tolist()
+        return self.known_zones(self.n_robots)
 
     @db_known.setter
     def db_known(self, zones: list[int]) -> None:
-        self._db_list[: len(zones)] = zones
-        self._counts[kernels.C_DB_N] = len(zones)
+        self.set_known_zones(self.n_robots, zones)
 
     # ------------------------------------------------------------ lazy crossings
 
     def settle(self, r: int, z: int, acc: int) -> None:
         """Apply robot r's crossings of zone z without detection up to step ``acc``
-        (:func:`swarmmap.events.kernels.settle`: the law, and why it is exact)."""
+        (:func:`swarmmap.events.kernels._settle`: the law, and why it is exact)."""
         if kernels.settle(
-            self._wt,
-            self._base,
-            self._zf,
-            self._objmask,
-            self._draws,
-            self._counts,
-            r,
-            z,
-            acc,
-            self.spot,
-            self.ideal,
+            self._wt, self._base, self._zf, self._draws, self._counts, r, z, acc, self._mode
         ):
             self._refill()
 
     def settle_all(self, r: int, acc: int) -> None:
         """:meth:`settle` for every zone of robot r."""
         if kernels.settle_row(
-            self._wt,
-            self._base,
-            self._zf,
-            self._objmask,
-            self._draws,
-            self._counts,
-            r,
-            acc,
-            self.spot,
-            self.ideal,
+            self._wt, self._base, self._zf, self._draws, self._counts, r, acc, self._mode
         ):
             self._refill()
 
     def settle_zone(self, z: int, acc: int) -> None:
         """:meth:`settle` for every robot's entry of zone z."""
         if kernels.settle_column(
-            self._wt,
-            self._base,
-            self._zf,
-            self._objmask,
-            self._draws,
-            self._counts,
-            z,
-            acc,
-            self.spot,
-            self.ideal,
+            self._wt, self._base, self._zf, self._draws, self._counts, z, acc, self._mode
         ):
             self._refill()
 
@@ -309,7 +292,7 @@ class Simulation:
         which held none (normal mode: crossings with the miss rate; ideal: the zone's rate)."""
         gap = last - self._tick_last[idx]
         self._tick_last[idx] = last
-        kind = 1 if self._objmask[z] or not self.ideal else 0  # (normal: miss-rate trials)
+        kind = 1 if self._occupied[z] or not self.ideal else 0  # (normal: miss-rate trials)
         self._zf[kernels.ZF_TRIALS + kind, z] += gap
 
     def _update_active(self, r: int, z: int, step: int, phase: float) -> None:
@@ -346,53 +329,67 @@ class Simulation:
     def sight(self, r: int, z: int, step: int, crossing: bool = False) -> None:
         """Robot r passes over the patch in zone z: rule 1, and a broadcast (z, 99, step).
         ``crossing``: it is the step's lazily drawn crossing of z (:func:`kernels.sight`)."""
-        if kernels.sight(
-            self._wt, self._base, self._zf, self._objmask, self._lists, self._list_n,
-            self._draws, self._counts, r, z, step, crossing, self.local, self.spot, self.ideal,
-        ):  # fmt: skip
-            self._refill()
+        mode = self._mode | kernels.CROSSING if crossing else self._mode
+        out = kernels.sight(
+            self._wt, self._base, self._zf, self._lists, self._draws, self._counts,
+            self._pending, r, z, step, mode,
+        )  # fmt: skip
+        if out:
+            self._after(out, step)
         self.n_sighting += 1
-        self._broadcast(r, z, SEEN, float(step), step)
         if self.forget_broadcast and not self.plain:
             self._update_active(r, z, step, SIGHTING)
 
     def hear(self, r: int, z: int, w: float, tau: float, step: int, phase: float) -> None:
         """Robot r is told (z, w, tau) in ``step``: its entry is settled, then rule 3."""
         if kernels.hear(
-            self._wt, self._base, self._zf, self._objmask, self._lists, self._list_n,
-            self._draws, self._counts, r, z, w, tau, step, self.local, self.spot, self.ideal,
+            self._wt, self._base, self._zf, self._lists, self._draws, self._counts,
+            r, z, w, tau, step, self._mode,
         ):  # fmt: skip
             self._refill()
         if self.forget_broadcast and not self.plain:
             self._update_active(r, z, step, phase)
 
     def _broadcast(self, r: int, z: int, w: float, tau: float, step: int) -> None:
-        self.n_broadcast += 1
-        if not self._pending:
+        """Robot r broadcasts (z, w, tau) in ``step``; heard at the step's radio phase."""
+        self._after(kernels.queue(self._pending, self._counts, r, z, w, tau), step)
+
+    def _after(self, out: int, step: int) -> None:
+        """Act on a kernel's return bits: refill the draws; schedule the step's radio."""
+        if out & kernels.LOW:
+            self._refill()
+        if out & kernels.FIRST:
             self._timer(step + RADIO, self._on_radio, step)
-        self._pending.setdefault(r, []).append((z, w, tau))
+
+    def pending_broadcasts(self) -> dict[int, list[tuple[int, float, float]]]:
+        """The step's broadcasts so far: robot -> [(zone, w, tau), ...], in order."""
+        out: dict[int, list[tuple[int, float, float]]] = {}
+        for r, z, w, tau in self._pending[: self._counts[kernels.C_PENDING]].tolist():
+            out.setdefault(int(r), []).append((int(z), w, tau))
+        return out
 
     def resolve_radio(self, step: int) -> None:
         """Deliver the step's broadcasts, or lose them to interference (:mod:`.radio`)."""
-        pending, self._pending = self._pending, {}
-        senders = list(pending)
-        n = self.n_robots
         if self.local:
-            rec = resolve_local(senders, n, self._radio_gap)
-            self.n_sending += len(senders)
-            self.n_in_range += rec.in_range
-            for r, b in rec.heard:
-                for z, w, tau in pending[b]:
-                    self.hear(r, z, w, tau, step, RADIO)
-                    self.n_hearing += 1
-            self.n_lost += sum(len(pending[b]) for _, b in rec.jammed)
+            out = kernels.NEED
+            while out & kernels.NEED:
+                out = kernels.radio_local(
+                    self._wt, self._base, self._zf, self._lists, self._draws, self._counts,
+                    self._pending, self._scratch, step, self._inv_c, self._mode,
+                )  # fmt: skip
+                if out & kernels.NEED:
+                    self._refill(int(self._counts[kernels.C_NEED]))
+            if out & kernels.LOW:
+                self._refill()
             return
+        pending = self.pending_broadcasts()
+        self._counts[kernels.C_PENDING] = 0
+        n = self.n_robots
         n_messages = sum(len(m) for m in pending.values())
-        if not resolve_global(senders):
-            self.n_lost += n_messages * n  # n - 1 robots and the database
+        if not resolve_global(list(pending)):
+            self._counts[kernels.C_LOST] += n_messages * n  # n - 1 robots and the database
             return
-        b = senders[0]
-        msgs = pending[b]
+        ((b, msgs),) = pending.items()
         for r in range(n):
             if r != b:
                 for z, w, tau in msgs:
@@ -403,7 +400,7 @@ class Simulation:
             before = db.w[z]
             db.hear(z, w, tau)
             changed = changed or db.w[z] != before
-        self.n_hearing += n_messages * n
+        self._counts[kernels.C_HEARING] += n_messages * n
         if changed:
             self._score(step, step * self.step_s)
 
@@ -412,20 +409,9 @@ class Simulation:
         (:func:`swarmmap.events.kernels.meet`)."""
         self.n_meeting += 1
         if kernels.meet(
-            self._wt,
-            self._base,
-            self._zf,
-            self._objmask,
-            self._lists,
-            self._list_n,
-            self._draws,
-            self._counts,
-            i,
-            j,
-            step,
-            self.spot,
-            self.ideal,
-        ):
+            self._wt, self._base, self._zf, self._lists, self._draws, self._counts,
+            i, j, step, self._mode,
+        ):  # fmt: skip
             self._refill()
 
     def miss(self, r: int, z: int, step: int) -> bool:
@@ -493,22 +479,9 @@ class Simulation:
         :func:`swarmmap.events.kernels.visit`)."""
         self.n_db += 1
         out = kernels.visit(
-            self._wt,
-            self._base,
-            self._zf,
-            self._objmask,
-            self._lists,
-            self._list_n,
-            self._db,
-            self._db_list,
-            self._db_mask,
-            self._draws,
-            self._counts,
-            r,
-            step,
-            self.spot,
-            self.ideal,
-        )
+            self._wt, self._base, self._zf, self._lists, self._db, self._draws, self._counts,
+            r, step, self._mode,
+        )  # fmt: skip
         if out & kernels.LOW:
             self._refill()
         if out & kernels.CHANGED:
@@ -526,7 +499,7 @@ class Simulation:
             self.settle_zone(old, acc)
             self.settle_zone(new, acc)
         self.obj_at[old], self.obj_at[new] = -1, i
-        self._objmask[old], self._objmask[new] = False, True
+        self._occupied[old], self._occupied[new] = 0.0, 1.0
         self._set_lazy_rate(old)
         self._set_lazy_rate(new)
         if lazy and self.forget_broadcast:
@@ -550,7 +523,7 @@ class Simulation:
 
     def _score(self, step: int, t_s: float) -> None:
         """Record the database's (correct, incorrect) at ``t_s``."""
-        kernels.score(self._db, self._objmask, self._db_mask, self._counts)
+        kernels.score(self._db, self._zf, self._counts)
         self._record(step, t_s)
 
     def _record(self, step: int, t_s: float) -> None:
