@@ -175,7 +175,6 @@ class Simulation:
         self._ideal_sight = self._geo("sensing", prim.p_s)
         self._meet_gap = self._geo("motion", prim.p_r)
         self._visit_gap = self._geo("motion", prim.p_db)
-        self._radio_gap = self._geo("radio", prim.p_c)
         self._u_sense = Uniform(streams.sensing)
         self._ring = rates.ring.tolist()
         self._see = rates.see.tolist()
