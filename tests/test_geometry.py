@@ -101,3 +101,17 @@ def test_on_patch(config):
     cx, cy = a.zones.centres_m[5]
     assert a.on_patch(5, cx + 0.08, cy - 0.08)
     assert not a.on_patch(5, cx + 0.09, cy)
+
+
+def test_ring_index(config):
+    """Polar rings from the centre out; square shells from the central cells to the wall."""
+    big = arena_from_config("big", config).zones
+    ring, n = big.ring_index()
+    assert n == big.rings
+    assert ring.tolist() == [z // big.sectors for z in range(big.n_zones)]
+    square = arena_from_config("square", config).zones
+    ring, n = square.ring_index()
+    assert n == 2
+    assert ring.reshape(4, 4).tolist() == [[1, 1, 1, 1], [1, 0, 0, 1], [1, 0, 0, 1], [1, 1, 1, 1]]
+    five = ZoneGrid.square(5 * 0.195, 5, 0.05)
+    assert five.ring_index()[0].reshape(5, 5)[2].tolist() == [2, 1, 0, 1, 2]

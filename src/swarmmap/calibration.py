@@ -463,10 +463,9 @@ def _geometric(config: Mapping[str, Any], arena: str) -> dict[str, float]:
 def _density(config: Mapping[str, Any], arena: str, shares: Sequence[float]) -> np.ndarray:
     """Each zone's crossing share under ring weights over its share of the area (the event
     backend's visit density, :mod:`swarmmap.events.zones`)."""
-    from swarmmap.events.zones import ring_index
 
     zones = arena_from_config(arena, config).zones
-    ring, n_rings = ring_index(zones)
+    ring, n_rings = zones.ring_index()
     share = np.asarray(shares, dtype=float) / float(np.sum(shares))
     per_ring = np.bincount(ring, minlength=n_rings)
     area_share = np.asarray(zones.areas_m2) / float(np.sum(zones.areas_m2))

@@ -55,6 +55,7 @@ import math
 from collections import defaultdict
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass
+from functools import partial
 from itertools import combinations
 from typing import Any
 
@@ -296,8 +297,8 @@ def model_cdfs(
                     const.interference_exponent,
                 )
                 t_s, p = np.asarray(lt.time_s, float), np.asarray(lt.p_success, float)
-                out[(plan.name, panel.name, a.n_robots, a.variant)] = lambda x, t_s=t_s, p=p: (
-                    np.interp(x, t_s, p, left=0.0, right=float(p[-1]))
+                out[(plan.name, panel.name, a.n_robots, a.variant)] = partial(
+                    np.interp, xp=t_s, fp=p, left=0.0, right=float(p[-1])
                 )
     return out
 

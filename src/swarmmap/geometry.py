@@ -74,6 +74,21 @@ class ZoneGrid:
     def n_usable(self) -> int:
         return int(self.usable.sum())
 
+    def ring_index(self) -> tuple[NDArray[np.int64], int]:
+        """The ring of every zone and the number of rings (the rings of section 3.1's visit
+        frequencies).
+
+        Round arenas: the polar grid's ring (0 at the centre). Square arena: the square shell,
+        0 for the central cells out to ceil(grid/2) - 1 for the cells along the wall.
+        """
+        if self.shape == "round":
+            return np.arange(self.n_zones, dtype=np.int64) // self.sectors, self.rings
+        g = self.rings
+        row, col = np.divmod(np.arange(self.n_zones, dtype=np.int64), g)
+        edge = np.minimum(np.minimum(row, col), np.minimum(g - 1 - row, g - 1 - col))
+        n_rings = (g + 1) // 2
+        return (n_rings - 1 - edge).astype(np.int64), n_rings
+
     def zone_of(self, x: Any, y: Any) -> Any:
         """Zone index of points (x, y) [m], arena-centred coordinates; vectorised.
 

@@ -227,7 +227,7 @@ class ArrayMemory(Memory):
         """Rule 3 entry by entry (see :meth:`Memory.merge`)."""
         w_o = np.asarray(other.w, dtype=float)
         tau_o = np.asarray(other.tau, dtype=float)
-        return bool(merge_into(self.w, self.tau, w_o, tau_o, self.perfect))
+        return bool(merge_into(self.w, self.tau, w_o, tau_o, self.perfect))  # type: ignore[arg-type]
 
     def copy_from(self, other: Memory) -> None:
         np.copyto(self.w, np.asarray(other.w, dtype=float))  # type: ignore[arg-type]
@@ -246,7 +246,7 @@ class ArrayMemory(Memory):
     def known_mask(self) -> np.ndarray | None:
         """Boolean array of the known zones (w > H and w > STALE); None when no w > 0."""
         mask = np.empty(len(self.w), dtype=bool)
-        return None if known_where(self.w, mask) < 0 else mask
+        return None if known_where(self.w, mask) < 0 else mask  # type: ignore[arg-type]
 
     def known(self) -> set[int]:
         mask = self.known_mask()

@@ -25,7 +25,7 @@ from swarmmap.errors import ConfigError
 from swarmmap.geometry import ZoneGrid
 from swarmmap.scenario import Scenario
 
-__all__ = ["ZoneRates", "event_options", "ring_index", "zone_rates"]
+__all__ = ["ZoneRates", "event_options", "zone_rates"]
 
 
 def event_options(options: Mapping[str, Any]) -> dict[str, Any]:
@@ -40,22 +40,6 @@ def event_options(options: Mapping[str, Any]) -> dict[str, Any]:
     return out
 
 
-def ring_index(zones: ZoneGrid) -> tuple[NDArray[np.int64], int]:
-    """The ring of every zone and the number of rings.
-
-    Round arenas: the polar grid's ring (0 at the centre). Square arena: the square shell,
-    0 for the central cells out to ceil(grid/2) - 1 for the cells along the wall.
-    """
-    if zones.shape == "round":
-        ring = np.arange(zones.n_zones, dtype=np.int64) // zones.sectors
-        return ring, zones.rings
-    g = zones.rings
-    row, col = np.divmod(np.arange(zones.n_zones, dtype=np.int64), g)
-    edge = np.minimum(np.minimum(row, col), np.minimum(g - 1 - row, g - 1 - col))
-    n_rings = (g + 1) // 2
-    return (n_rings - 1 - edge).astype(np.int64), n_rings
-
-
 @dataclass(frozen=True, eq=False)
 class ZoneRates:
     """Per-step probabilities of the events of one robot in each zone, shape (n_zones,).
@@ -63,7 +47,7 @@ class ZoneRates:
     Attributes
     ----------
     ring
-        Ring of each zone (see :func:`ring_index`).
+        Ring of each zone (:meth:`swarmmap.geometry.ZoneGrid.ring_index`).
     cross
         Probability of crossing the zone in a step.
     see
@@ -96,7 +80,7 @@ class ZoneRates:
 def _crossing(zones: ZoneGrid, area_m2: float, weights: Sequence[float] | None, field: str):
     """Ring of each zone, number of rings, crossing probability, and the visit density
     (crossing probability over the zone's share of the area: exactly 1 for uniform coverage)."""
-    ring, n_rings = ring_index(zones)
+    ring, n_rings = zones.ring_index()
     area_share = np.asarray(zones.areas_m2) / area_m2
     if weights is None:
         return ring, n_rings, area_share, np.ones(zones.n_zones)

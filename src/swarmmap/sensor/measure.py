@@ -33,23 +33,12 @@ __all__ = ["measurements", "zone_rings"]
 
 
 def zone_rings(arena: Arena) -> tuple[NDArray[np.int64], NDArray[np.float64]]:
-    """Ring of every zone and each ring's share of the arena's area.
-
-    Round arenas: the polar rings. Square arena: concentric square rings of cells (ring 0 the
-    central cells), the analogue used for its "visit frequency of each ring".
-    """
+    """Ring of every zone (:meth:`~swarmmap.geometry.ZoneGrid.ring_index`) and each ring's
+    share of the arena's area."""
     zones = arena.zones
-    if zones.shape == "round":
-        ring = np.repeat(np.arange(zones.rings), zones.sectors)
-    else:
-        g = zones.rings
-        idx = np.arange(g * g)
-        row, col = idx // g, idx % g
-        mid = (g - 1) / 2
-        ring = np.maximum(np.abs(row - mid), np.abs(col - mid)).astype(np.int64)
-    n_rings = int(ring.max()) + 1
+    ring, n_rings = zones.ring_index()
     area = np.bincount(ring, weights=zones.areas_m2, minlength=n_rings) / zones.areas_m2.sum()
-    return ring.astype(np.int64), area
+    return ring, area
 
 
 def _rate(count: float, exposure: float) -> float | None:
