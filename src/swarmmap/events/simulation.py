@@ -120,7 +120,6 @@ class Simulation:
         self.spot = opts["forgetting"] == "spot"
         prim = scenario.primitives
         self.step_s = prim.step_s
-        self.p_c = prim.p_c
         self.n_robots = n = scenario.n_robots
         self.n_zones = nz = arena.zones.n_zones
         self.objects = Objects(arena, scenario.n_objects, scenario.period_s, streams.environment)
