@@ -263,3 +263,42 @@ def test_one_robot_global_broadcast_forgetting_is_finite(arena):
     assert 0 < c1 < a.n_objects
     assert 0 <= i1 < a.n_objects
     assert c1 < c2
+
+
+@pytest.mark.parametrize("comm", ["local", "global"])
+def test_spot_forgetting_forgets_vacated_zones_at_the_spot_pass_rate(cfg, comm):
+    """``forgetting = "spot"`` (event.forgetting): a robot forgets a vacated zone only when it
+    passes over the zone's spot, at P_s per step, instead of at every crossing (S_zone / A).
+    R is the zone mode's R with that one rate, and vacated zones are held longer."""
+    name = "small" if comm == "local" else "square"
+    arena, pr = setup(cfg, name)
+    n_obj = arena.n_objects
+    zone = dynamic_model(pr, arena, comm, 3, n_obj, 40.0, "consistent")
+    spot = dynamic_model(pr, arena, comm, 3, n_obj, 40.0, "consistent", forgetting="spot")
+    if comm == "local":
+        expected = forgetting_survival(
+            pr, comm, 3, n_obj, np.full(arena.zones.n_usable, pr.p_s), len(spot.forgetting)
+        )
+        np.testing.assert_allclose(spot.forgetting, expected, rtol=0, atol=1e-15)
+    assert pr.p_s < float(np.min(arena.zones.areas_m2[arena.zones.usable])) / arena.area_m2
+    t = np.linspace(0.0, 20 * 40.0, 400)
+    held_spot, held_zone = spot.R(t), zone.R(t)
+    assert np.all(held_spot >= held_zone - 1e-12)
+    assert np.max(held_spot - held_zone) > 0.05  # (square arena: P_s = 0.050 against 0.0625)
+    assert spot.mean_counts()[1] > zone.mean_counts()[1]
+    # the database learns new locations the same way: F does not depend on the forgetting
+    np.testing.assert_array_equal(spot.object_cdf, zone.object_cdf)
+
+
+def test_forgetting_granularity_is_read_from_the_event_config(cfg):
+    from swarmmap.analytic.result import model_result
+    from swarmmap.config import apply_overrides
+    from swarmmap.errors import ConfigError
+
+    spot_cfg = apply_overrides(cfg, ["event.forgetting=spot"])
+    args = ("local", "small", 5, None, 40.0, "consistent")
+    zone, spot = model_result(cfg, *args), model_result(spot_cfg, *args)
+    assert spot["mean_incorrect"] > zone["mean_incorrect"]
+    arena, pr = setup(cfg, "small")
+    with pytest.raises(ConfigError, match=r"event\.forgetting"):
+        dynamic_model(pr, arena, "local", 3, 4, 40.0, forgetting="patch")

@@ -29,7 +29,7 @@ from typing import Any
 import numpy as np
 
 from swarmmap.analytic import dynamic_model
-from swarmmap.analytic.result import global_forgetting_of
+from swarmmap.analytic.result import forgetting_of, global_forgetting_of
 from swarmmap.errors import ConfigError
 from swarmmap.experiment import RunSpec, derive_seed, run_batch
 from swarmmap.geometry import arena_from_config, constants_from_config, primitives
@@ -135,6 +135,7 @@ def analytic_surface(
     constants = constants_from_config(config)
     pr = primitives(ar, constants)
     forgetting = global_forgetting_of(config) if comm == "global" else "broadcast"
+    granularity = forgetting_of(config)
     th = _thresholds(config)
     n_obj = ar.n_objects
     rows = []
@@ -150,6 +151,7 @@ def analytic_surface(
                 variant,  # type: ignore[arg-type]
                 constants.interference_exponent,
                 forgetting,  # type: ignore[arg-type]
+                granularity,  # type: ignore[arg-type]
             )
             c, i = dm.mean_counts(None)
             fw = i / n_obj if math.isfinite(i) else None

@@ -8,7 +8,9 @@ Two functions of the number k of steps of opportunity carry the model:
 * F(k): the database holds a location k steps after the object arrived there; the single-object
   version of the model (:func:`~swarmmap.analytic.model.object_learning_cdf`);
 * R(k): the database still holds a zone k steps after its object left. Local communication: a
-  robot crossing the zone (a_z = S_zone / A per step) marks it stale (rule 2) and the database
+  robot crossing the zone (a_z = S_zone / A per step; a_z = P_s, the rate of a pass over the
+  zone's patch-sized spot, under ``forgetting = "spot"``, the event backend's
+  ``event.forgetting``) marks it stale (rule 2) and the database
   forgets at that robot's next meeting, equation (1)'s structure again, R_z = (1 - crossing pmf
   convolved with P_see-database)^N_r, averaged over the usable zones. Global communication,
   ``global_forgetting = "broadcast"`` (the event backend's ``event.global_forgetting``): the
@@ -52,6 +54,7 @@ from swarmmap.errors import ConfigError
 from swarmmap.geometry import Arena, Primitives
 
 __all__ = [
+    "FORGETTING",
     "GLOBAL_FORGETTING",
     "DynamicModel",
     "GridFunction",
@@ -65,6 +68,10 @@ __all__ = [
 
 GLOBAL_FORGETTING = ("broadcast", "none")
 GlobalForgetting = Literal["broadcast", "none"]
+FORGETTING = ("zone", "spot")
+Forgetting = Literal["zone", "spot"]
+"""Where rule 2 fires (docs/decisions.md, "Forgetting granularity"): on any crossing of the
+vacated zone, or on a pass over its spot."""
 FloatArray = NDArray[Any]  # float64 arrays; Any keeps numpy's operator stubs quiet
 
 _NEGLIGIBLE = 1e-13  # R below this is taken as 0 (the tail of its integral is below 1e-10 s)
@@ -807,13 +814,18 @@ def dynamic_model(
     variant: Variant = "as_printed",
     exponent: Exponent = "as_printed",
     global_forgetting: GlobalForgetting = "broadcast",
+    forgetting: Forgetting = "zone",
 ) -> DynamicModel:
     """F and R for one configuration (module docstring); R comes from the consistent framework
-    under every variant, since the paper has no model of forgetting."""
+    under every variant, since the paper has no model of forgetting. ``forgetting`` sets the
+    rate a_z at which a robot forgets a vacated zone: its crossings (``zone``, S_zone / A) or
+    its passes over the zone's spot (``spot``, P_s)."""
     if global_forgetting not in GLOBAL_FORGETTING:
         raise ConfigError(
             "event.global_forgetting", global_forgetting, "one of " + ", ".join(GLOBAL_FORGETTING)
         )
+    if forgetting not in FORGETTING:
+        raise ConfigError("event.forgetting", forgetting, "one of " + ", ".join(FORGETTING))
     if not (math.isfinite(period_s) and period_s > 0):
         raise ConfigError("--period", period_s, "a finite number of seconds > 0")
     pr = primitives
@@ -824,7 +836,10 @@ def dynamic_model(
         k_grid = max(k_grid, 4096)
     if k_grid > _MAX_STEPS:
         raise ConfigError("--period", period_s, f"at most {_MAX_STEPS * pr.step_s:.3g} s")
-    rates = zones.areas_m2[zones.usable] / arena.area_m2
+    if forgetting == "zone":
+        rates = zones.areas_m2[zones.usable] / arena.area_m2
+    else:
+        rates = np.full(zones.n_usable, pr.p_s)
     quiet = None
     if comm == "global" and global_forgetting == "broadcast":
         quiet = stale_quiet(pr, n_robots, n_objects, period_s, rates)

@@ -16,15 +16,24 @@ from typing import Any
 import numpy as np
 
 from swarmmap import __version__
-from swarmmap.analytic.dynamic import GLOBAL_FORGETTING, dynamic_model
+from swarmmap.analytic.dynamic import FORGETTING, GLOBAL_FORGETTING, dynamic_model
 from swarmmap.analytic.model import VARIANTS, learning_time
 from swarmmap.errors import ConfigError
 from swarmmap.geometry import arena_from_config, check_objects, constants_from_config, primitives
 
-__all__ = ["MODEL_FORMAT", "global_forgetting_of", "model_result"]
+__all__ = ["MODEL_FORMAT", "forgetting_of", "global_forgetting_of", "model_result"]
 
 MODEL_FORMAT = "swarmmap-model/1"
 COMMS = ("local", "global")
+
+
+def forgetting_of(config: Mapping[str, Any]) -> str:
+    """Where rule 2 fires, as the event backend configures it (``event.forgetting``), or
+    ``zone`` when the config has no such key."""
+    value = config.get("event", {}).get("forgetting", "zone")
+    if value not in FORGETTING:
+        raise ConfigError("event.forgetting", value, "one of " + ", ".join(FORGETTING))
+    return str(value)
 
 
 def global_forgetting_of(config: Mapping[str, Any]) -> str:
@@ -129,6 +138,7 @@ def model_result(
             variant,  # type: ignore[arg-type]
             exponent,
             forgetting if comm == "global" else "broadcast",  # type: ignore[arg-type]
+            forgetting_of(config),  # type: ignore[arg-type]
         )
         if series:
             assert duration_s is not None
