@@ -24,10 +24,11 @@ def test_samples_hold_last_value():
     tr = DatabaseTrace(1)
     tr.record(0.5, 1, 0)
     tr.record(2.5, 0, 1)
-    t, c, i = tr.samples(1.0, 3.0)
-    assert t == [0.0, 1.0, 2.0, 3.0]
+    c, i = tr.samples(1.0, 3.0)  # at 0, 1, 2, 3 s
     assert c == [0, 1, 1, 0]
     assert i == [0, 0, 0, 1]
+    assert tr.samples(0.5, 2.5) == ([0, 1, 1, 1, 1, 0], [0, 0, 0, 0, 0, 1])  # at a change point
+    assert all(type(x) is int for x in tr.samples(1.0, 3.0)[0])  # JSON-ready
 
 
 def test_zero_objects_learned_at_start():

@@ -231,8 +231,7 @@ def run(
     outcome = _backend(spec.backend)(scenario, Streams.from_seed_sequence(ss))
     trace = outcome.trace
     mean_c, mean_i = trace.means(outcome.duration_s)
-    times, s_correct, s_incorrect = trace.samples(scenario.sample_dt_s, outcome.duration_s)
-    del times  # implied by dt_s and the count of samples
+    s_correct, s_incorrect = trace.samples(scenario.sample_dt_s, outcome.duration_s)
     return {
         "format": RUN_FORMAT,
         "version": __version__,

@@ -149,7 +149,7 @@ def _check_derived(run: Mapping[str, Any]) -> str | None:
     for key, value in (("mean_correct", mean_c), ("mean_incorrect", mean_i)):
         if not math.isclose(run[key], value, rel_tol=1e-9, abs_tol=1e-12):
             return f"{key} is {run[key]!r}, the series gives {value!r}"
-    _, correct, incorrect = trace.samples(samples["dt_s"], run["duration_s"])
+    correct, incorrect = trace.samples(samples["dt_s"], run["duration_s"])
     if correct != samples["correct"] or incorrect != samples["incorrect"]:
         return "the regular samples disagree with the series"
     t = run["learning_time_s"]

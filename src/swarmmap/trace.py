@@ -8,6 +8,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+import numpy as np
+
 __all__ = ["DatabaseTrace", "Outcome"]
 
 
@@ -59,18 +61,12 @@ class DatabaseTrace:
             i_sum += self.incorrect[k] * (t1 - t0)
         return c_sum / duration_s, i_sum / duration_s
 
-    def samples(self, dt_s: float, duration_s: float) -> tuple[list[float], list[int], list[int]]:
-        """The counts at regular times 0, dt, 2 dt, ... <= duration_s (the last value held)."""
+    def samples(self, dt_s: float, duration_s: float) -> tuple[list[int], list[int]]:
+        """The (correct, incorrect) counts at regular times 0, dt, 2 dt, ... <= duration_s (the
+        last value held); the times are implied by dt and the number of samples."""
         n = int(duration_s / dt_s + 1e-9) + 1
-        times = [k * dt_s for k in range(n)]
-        c_out, i_out = [], []
-        j = 0
-        for t in times:
-            while j + 1 < len(self.time_s) and self.time_s[j + 1] <= t:
-                j += 1
-            c_out.append(self.correct[j])
-            i_out.append(self.incorrect[j])
-        return times, c_out, i_out
+        at = np.searchsorted(self.time_s, np.arange(n) * dt_s, side="right") - 1
+        return np.asarray(self.correct)[at].tolist(), np.asarray(self.incorrect)[at].tolist()
 
 
 @dataclass
