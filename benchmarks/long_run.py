@@ -12,7 +12,8 @@ run's length beyond what the result itself holds (its change points and samples)
 
 Prints one row per length: simulated seconds, wall and CPU seconds of the run (the machine may
 be shared: CPU time is the steadier one), simulated seconds per CPU second,
-peak RSS of the child (MiB) and its growth over the RSS after imports, events, change points
+peak RSS of the child (MiB) and its growth over the RSS after imports and a one-period
+warm-up run (which loads the event backend's compiled kernels), events, change points
 in the series, regular samples, the JSON's size (MiB) and the seconds to write it as
 ``swarmmap run --out`` does (:func:`swarmmap.experiment.write_json`).
 """
@@ -20,6 +21,7 @@ in the series, regular samples, the JSON's size (MiB) and the seconds to write i
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import os
 import resource
@@ -52,6 +54,7 @@ def child(fraction: float, sample_dt: float | None) -> dict:
         seed=20260101,
         overrides=overrides,
     )
+    run(dataclasses.replace(spec, duration_s=PERIOD_S), config)  # numba's kernels loaded
     base = _rss_mib()
     t0, c0 = time.perf_counter(), time.process_time()
     result = run(spec, config)
