@@ -3,6 +3,7 @@
     .venv/bin/python benchmarks/events.py                 # cost per event vs bare simpy
     .venv/bin/python benchmarks/events.py --profile       # and where the time goes
     .venv/bin/python benchmarks/events.py --figure5       # Figure 5 at the paper's durations
+    .venv/bin/python benchmarks/events.py --global        # global communication too
 
 1. A local-communication run, big arena, 15 robots (P = 140 s), against a bare simpy loop of
    as many geometric timeouts over as many processes, in the same process, alternated
@@ -155,6 +156,24 @@ def plain(args, lazy_dt):
     )
 
 
+def global_comm(args):
+    """Cost per simpy event under global communication (broadcast forgetting), against the
+    same bare loop: figures 6-8's square arena and the round arenas."""
+    print(f"global communication, {args.duration:.0f} s (not a goal of issue 3):")
+    for arena, n, period in (("square", 4, 100.0), ("small", 10, 100.0), ("big", 15, 140.0)):
+        sim = make(arena, n, period, args.duration, comm="global")
+        t0 = time.process_time()
+        sim.run()
+        dt = time.process_time() - t0
+        events = processed(sim)
+        bare_dt, bare_events = bare_simpy(chains(sim), min(events, 300000))
+        ratio = dt / events / (bare_dt / bare_events)
+        print(
+            f"  {arena:6s} {n:2d} robots, P = {period:.0f} s: {events} simpy events,"
+            f" {dt / events * 1e6:.2f} us each, ratio {ratio:.2f} to bare simpy"
+        )
+
+
 FIG5 = {
     "small": ([1, 3, 5], [8.0 * k for k in range(1, 16)]),
     "big": ([5, 10, 15], [28.0 * k for k in range(1, 16)]),
@@ -203,8 +222,11 @@ def main():
     ap.add_argument("--profile", action="store_true", help="print a cProfile of one run")
     ap.add_argument("--figure5", action="store_true", help="extrapolate Figure 5's cost")
     ap.add_argument("--slice", type=float, default=40000, help="steps measured per point")
+    ap.add_argument("--global", dest="global_", action="store_true", help="global comm too")
     args = ap.parse_args()
     per_event(args)
+    if args.global_:
+        global_comm(args)
     if args.figure5:
         figure5(args)
 

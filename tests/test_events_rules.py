@@ -19,7 +19,7 @@ from swarmmap.draws import inverse_rate
 from swarmmap.environment import Objects
 from swarmmap.events import simulate
 from swarmmap.events.kernels import C_PENDING, L_LEARNED
-from swarmmap.events.radio import reach, resolve_global
+from swarmmap.events.radio import reach, sole_broadcaster
 from swarmmap.events.simulation import RADIO
 from swarmmap.memory import SEEN, STALE, Memory
 
@@ -316,8 +316,8 @@ def test_global_two_broadcasting_robots_lose_everything():
     assert not sim.database.w.any()
     assert sim.workers[2].w[z0] == 0.0
     assert sim.n_lost == 2 * 3  # each message, for 2 robots and the database
-    assert not resolve_global([0, 1])
-    assert resolve_global([2])
+    assert sole_broadcaster(np.array([0.0, 1.0, 0.0]), 3) == -1
+    assert sole_broadcaster(np.array([2.0, 2.0, 0.0]), 2) == 2  # (rows past m are not read)
 
 
 def test_global_one_broadcaster_reaches_everyone_and_the_database():

@@ -36,7 +36,7 @@ from __future__ import annotations
 import numba
 
 from swarmmap.draws import NEVER
-from swarmmap.events.radio import reach
+from swarmmap.events.radio import reach, sole_broadcaster
 from swarmmap.memory import SEEN, STALE, hear_entry, known_where, merge_into
 
 __all__ = [
@@ -53,6 +53,7 @@ __all__ = [
     "C_NEED",
     "C_PENDING",
     "C_SENDING",
+    "C_TOGGLED",
     "C_UNIFORM",
     "FIRST",
     "IDEAL",
@@ -67,14 +68,15 @@ __all__ = [
     "P_W",
     "P_ZONE",
     "SPOT",
+    "TRACK",
     "ZF_INV",
     "ZF_OCCUPIED",
     "ZF_ONES",
     "ZF_ROWS",
     "ZF_TRIALS",
-    "hear",
     "meet",
     "queue",
+    "radio_global",
     "radio_local",
     "score",
     "settle",
@@ -90,9 +92,11 @@ occupied zones; how many rows."""
 L_KNOWN, L_LEARNED = 0, 1
 C_FORGETTING, C_EXP, C_UNIFORM, C_KNOWN, C_CORRECT = 0, 1, 2, 3, 4
 C_PENDING, C_BROADCAST, C_SENDING, C_IN_RANGE, C_HEARING, C_LOST, C_NEED = 5, 6, 7, 8, 9, 10, 11
-N_COUNTS = 12
-SPOT, IDEAL, LOCAL, CROSSING = 1, 2, 4, 8
-"""Bits of ``mode``."""
+C_TOGGLED = 12
+N_COUNTS = 13
+SPOT, IDEAL, LOCAL, CROSSING, TRACK = 1, 2, 4, 8, 16
+"""Bits of ``mode``; ``TRACK``: global broadcast forgetting, whose entries with w > 1 have
+scheduled crossings (:func:`radio_global` reports the entries that must change)."""
 LOW, CHANGED, FIRST, NEED = 1, 2, 4, 8
 """Bits of a kernel's return value: refill the draws; the database's weights changed; the
 step's first broadcast was queued; too few draws left to start (``counts[C_NEED]`` are needed,
@@ -246,15 +250,6 @@ def sight(wt, base, zf, lists, draws, counts, pending, r, z, step, mode) -> int:
 
 
 @numba.njit(cache=True)
-def hear(wt, base, zf, lists, draws, counts, r, z, w_told, tau_told, step, mode) -> int:
-    """Robot r hears (z, w', tau') broadcast in ``step``: its entry is settled, then rule 3.
-    Returns ``LOW`` or 0."""
-    _settle(wt, base, zf, draws, counts, r, r + 1, z, z + 1, step, mode)
-    _hear(wt, lists, r, z, w_told, tau_told, mode)
-    return _low(wt, draws, counts)
-
-
-@numba.njit(cache=True)
 def meet(wt, base, zf, lists, draws, counts, i, j, step, mode) -> int:
     """Robots i and j meet (section 2.3, local communication): each tells the other one entry
     chosen uniformly among its w > 0 ones (point to point, never lost); both are chosen, and
@@ -369,3 +364,62 @@ def radio_local(wt, base, zf, lists, draws, counts, pending, scratch, step, inv_
         elif reach_n[r]:
             counts[C_LOST] += reach_msgs[r]
     return _low(wt, draws, counts)
+
+
+@numba.njit(cache=True, inline="always")
+def _listed(values, start, stop, x) -> bool:
+    """Whether x is among ``values[start:stop]``."""
+    for k in range(start, stop):  # noqa: SIM110 - a loop numba compiles, not a generator
+        if values[k] == x:
+            return True
+    return False
+
+
+@numba.njit(cache=True)
+def radio_global(
+    wt, base, zf, lists, db, draws, counts, pending, active, toggled, step, mode
+) -> int:
+    """Deliver the step's broadcasts under global communication (:mod:`swarmmap.events.radio`):
+    with exactly one broadcasting robot every other robot hears its messages in order (settle,
+    then rule 3) and so does the database; with two or more all are lost. ``TRACK`` in ``mode``
+    (broadcast forgetting): ``toggled[:counts[C_TOGGLED]]`` lists the entries r * zones + z
+    whose scheduled-crossing state (``active``: w > 1 and rule 2 can fire) no longer matches,
+    for the simulation to reschedule. Returns ``LOW`` | ``CHANGED`` bits (the database's score
+    is then in ``counts``)."""
+    n, nz = wt.shape[1], wt.shape[2]
+    m = counts[C_PENDING]
+    counts[C_PENDING] = 0
+    counts[C_TOGGLED] = 0
+    b = sole_broadcaster(pending[:, P_ROBOT], m)
+    if b < 0:
+        counts[C_LOST] += m * n  # n - 1 robots and the database
+        return _low(wt, draws, counts)
+    spot, ideal = (mode & SPOT) != 0, (mode & IDEAL) != 0
+    n_toggled = 0
+    for r in range(n):
+        if r == b:
+            continue
+        first = n_toggled
+        for k in range(m):
+            z = int(pending[k, P_ZONE])
+            _settle(wt, base, zf, draws, counts, r, r + 1, z, z + 1, step, mode)
+            _hear(wt, lists, r, z, pending[k, P_W], pending[k, P_TAU], mode)
+            if mode & TRACK:
+                never = zf[ZF_OCCUPIED, z] != 0.0 and (spot or ideal)  # rule 2 cannot fire
+                want = wt[0, r, z] > STALE and not never
+                idx = r * nz + z
+                if want != active[idx] and not _listed(toggled, first, n_toggled, idx):
+                    toggled[n_toggled] = idx
+                    n_toggled += 1
+    counts[C_TOGGLED] = n_toggled
+    changed = False
+    for k in range(m):
+        changed |= hear_entry(
+            db[0], db[1], int(pending[k, P_ZONE]), pending[k, P_W], pending[k, P_TAU], ideal
+        )
+    counts[C_HEARING] += m * n
+    out = _low(wt, draws, counts)
+    if changed:
+        score(db, zf, counts)
+        out |= CHANGED
+    return out

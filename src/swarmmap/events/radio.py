@@ -11,17 +11,16 @@ communication, forgettings) are known:
   exactly one robot broadcasts; two or more broadcasting robots jam each other and every
   message of the step is lost.
 
-:func:`reach` is compiled: the event backend's radio kernel
-(:func:`swarmmap.events.kernels.radio_local`) calls it once per step with broadcasts.
+:func:`reach` and :func:`sole_broadcaster` are compiled: the event backend's radio kernels
+(:func:`swarmmap.events.kernels.radio_local`, :func:`~swarmmap.events.kernels.radio_global`)
+call them once per step with broadcasts.
 """
 
 from __future__ import annotations
 
-from collections.abc import Sequence
-
 import numba
 
-__all__ = ["reach", "resolve_global"]
+__all__ = ["reach", "sole_broadcaster"]
 
 
 @numba.njit(cache=True)
@@ -58,6 +57,13 @@ def reach(senders, n_senders, n_robots, n_msgs, inv_c, exp, at, reach_n, reach_f
     return in_range, at
 
 
-def resolve_global(broadcasters: Sequence[int]) -> bool:
-    """Whether the step's messages are heard: exactly one broadcasting robot (section 5)."""
-    return len(broadcasters) == 1
+@numba.njit(cache=True)
+def sole_broadcaster(robots, m) -> int:
+    """Global radio (section 5): the step's messages are heard only when exactly one robot
+    broadcasts; ``robots[:m]`` are the senders of the step's messages. Returns that robot, or
+    -1 when two or more broadcast (every message of the step is then lost)."""
+    b = int(robots[0])
+    for k in range(1, m):
+        if int(robots[k]) != b:
+            return -1
+    return b

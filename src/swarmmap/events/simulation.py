@@ -42,7 +42,6 @@ from simpy.events import URGENT, Event, Timeout
 from swarmmap.draws import NEVER, Geometric, Uniform, inverse_rate
 from swarmmap.environment import Objects
 from swarmmap.events import kernels
-from swarmmap.events.radio import resolve_global
 from swarmmap.events.zones import event_options, zone_rates
 from swarmmap.memory import STALE, ArrayMemory, PerfectMemory
 from swarmmap.scenario import Scenario, Streams
@@ -133,6 +132,7 @@ class Simulation:
             (kernels.SPOT if self.spot else 0)
             | (kernels.IDEAL if self.ideal else 0)
             | (kernels.LOCAL if self.local else 0)
+            | (kernels.TRACK if self.forget_broadcast and not self.plain else 0)
         )
         self._wt = np.zeros((2, n, nz))
         self._w, self._tau = self._wt  # every worker's w and tau, one row per robot
@@ -184,7 +184,8 @@ class Simulation:
             self._set_lazy_rate(z)
         self._tick_last = [0] * (n * nz)  # scheduled spot passes: the last step accounted
         # Explicitly scheduled crossings (global communication, broadcast forgetting).
-        self._active = [False] * (n * nz)
+        self._active = np.zeros(n * nz, dtype=np.bool_)
+        self._toggled = np.zeros(n * nz, dtype=np.int64)  # entries the global radio changed
         self._cgen = [0] * (n * nz)
         self._sgen = [0] * (n * self.n_objects)
         self._relocations: Iterator[tuple[float, int]] = iter(())
@@ -338,16 +339,6 @@ class Simulation:
         if self.forget_broadcast and not self.plain:
             self._update_active(r, z, step, SIGHTING)
 
-    def hear(self, r: int, z: int, w: float, tau: float, step: int, phase: float) -> None:
-        """Robot r is told (z, w, tau) in ``step``: its entry is settled, then rule 3."""
-        if kernels.hear(
-            self._wt, self._base, self._zf, self._lists, self._draws, self._counts,
-            r, z, w, tau, step, self._mode,
-        ):  # fmt: skip
-            self._refill()
-        if self.forget_broadcast and not self.plain:
-            self._update_active(r, z, step, phase)
-
     def _broadcast(self, r: int, z: int, w: float, tau: float, step: int) -> None:
         """Robot r broadcasts (z, w, tau) in ``step``; heard at the step's radio phase."""
         self._after(kernels.queue(self._pending, self._counts, r, z, w, tau), step)
@@ -380,27 +371,17 @@ class Simulation:
             if out & kernels.LOW:
                 self._refill()
             return
-        pending = self.pending_broadcasts()
-        self._counts[kernels.C_PENDING] = 0
-        n = self.n_robots
-        n_messages = sum(len(m) for m in pending.values())
-        if not resolve_global(list(pending)):
-            self._counts[kernels.C_LOST] += n_messages * n  # n - 1 robots and the database
-            return
-        ((b, msgs),) = pending.items()
-        for r in range(n):
-            if r != b:
-                for z, w, tau in msgs:
-                    self.hear(r, z, w, tau, step, RADIO)
-        db = self.database
-        changed = False
-        for z, w, tau in msgs:
-            before = db.w[z]
-            db.hear(z, w, tau)
-            changed = changed or db.w[z] != before
-        self._counts[kernels.C_HEARING] += n_messages * n
-        if changed:
-            self._score(step, step * self.step_s)
+        out = kernels.radio_global(
+            self._wt, self._base, self._zf, self._lists, self._db, self._draws, self._counts,
+            self._pending, self._active, self._toggled, step, self._mode,
+        )  # fmt: skip
+        if out & kernels.LOW:
+            self._refill()
+        nz = self.n_zones
+        for idx in self._toggled[: self._counts[kernels.C_TOGGLED]].tolist():
+            self._update_active(idx // nz, idx % nz, step, RADIO)
+        if out & kernels.CHANGED:
+            self._record(step, step * self.step_s)
 
     def meet(self, i: int, j: int, step: int) -> None:
         """Robots i and j meet: each tells the other one entry chosen among its w > 0 ones
@@ -433,7 +414,7 @@ class Simulation:
         mem.forget(z, float(step))
         self._broadcast(r, z, STALE, float(step), step)
         self._update_active(r, z, step, CROSSING)
-        return self._active[r * self.n_zones + z]
+        return bool(self._active[r * self.n_zones + z])
 
     def cross(self, r: int, z: int, step: int) -> None:
         """Robot r crosses zone z (``event.plain``, every crossing scheduled): over an object it
@@ -647,9 +628,8 @@ class Simulation:
                 self.settle_all(r, self.steps)
             if self.spot:
                 nz = self.n_zones
-                for idx, active in enumerate(self._active):
-                    if active:
-                        self._spot_gap(idx, idx % nz, self.steps)
+                for idx in np.flatnonzero(self._active).tolist():
+                    self._spot_gap(idx, idx % nz, self.steps)
         rates = self.rates
         p_kind = (rates.ring_value(rates.cross), rates.ring_value(rates.miss))
         rng = self._streams.motion
