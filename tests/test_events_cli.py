@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import shlex
 
 import pytest
 
@@ -60,113 +61,40 @@ def test_results_follow_the_run_contract(args, tmp_path):
         assert r["extra"]["steps"] >= 0
 
 
-BAD = [
-    (["--comm", "local", "--arena", "small", "--robots", "0"], "--robots"),
-    (["--comm", "global", "--arena", "square", "--robots", "-1"], "--robots"),
+BAD = [  # (the command line after `swarmmap run --backend event`, what the error names)
+    ("--comm local --arena small --robots 0", "--robots"),
+    ("--comm global --arena square --robots -1", "--robots"),
+    ("--comm local --arena small --robots 2 --period 0 --duration 9", "--period"),
+    ("--comm global --arena square --robots 2 --period -5 --duration 9", "--period"),
+    ("--comm local --arena big --robots 2 --objects 113", "--objects"),
+    ("--comm global --arena square --robots 2 --objects 17", "--objects"),
+    ("--comm local --arena huge --robots 2", "--arena"),
     (
-        [
-            "--comm",
-            "local",
-            "--arena",
-            "small",
-            "--robots",
-            "2",
-            "--period",
-            "0",
-            "--duration",
-            "9",
-        ],
-        "--period",
-    ),
-    (
-        [
-            "--comm",
-            "global",
-            "--arena",
-            "square",
-            "--robots",
-            "2",
-            "--period",
-            "-5",
-            "--duration",
-            "9",
-        ],
-        "--period",
-    ),
-    (["--comm", "local", "--arena", "big", "--robots", "2", "--objects", "113"], "--objects"),
-    (["--comm", "global", "--arena", "square", "--robots", "2", "--objects", "17"], "--objects"),
-    (["--comm", "local", "--arena", "huge", "--robots", "2"], "--arena"),
-    (
-        [
-            "--comm",
-            "local",
-            "--arena",
-            "small",
-            "--robots",
-            "2",
-            "--set",
-            "event.ring_weights.small=[1, 2]",
-        ],
+        "--comm local --arena small --robots 2 --set 'event.ring_weights.small=[1, 2]'",
         "event.ring_weights.small",
     ),
     (
-        [
-            "--comm",
-            "local",
-            "--arena",
-            "small",
-            "--robots",
-            "2",
-            "--runs",
-            "2",
-            "--jobs",
-            "2",
-            "--set",
-            "event.ring_weights.small=[1, 2]",
-        ],
+        "--comm local --arena small --robots 2 --runs 2 --jobs 2"
+        " --set 'event.ring_weights.small=[1, 2]'",
         "event.ring_weights.small",
     ),
     (
-        [
-            "--comm",
-            "local",
-            "--arena",
-            "small",
-            "--robots",
-            "2",
-            "--set",
-            "event.ring_weights.small=[1, 1, 0, 1, 1]",
-        ],
+        "--comm local --arena small --robots 2 --set 'event.ring_weights.small=[1, 1, 0, 1, 1]'",
         "event.ring_weights.small",
     ),
     (
-        [
-            "--comm",
-            "global",
-            "--arena",
-            "square",
-            "--robots",
-            "2",
-            "--set",
-            "event.global_forgetting=sometimes",
-        ],
+        "--comm global --arena square --robots 2 --set event.global_forgetting=sometimes",
         "event.global_forgetting",
     ),
-    (
-        ["--comm", "global", "--arena", "square", "--robots", "2", "--set", "model.p_s_scale=1.5"],
-        "model.p_s_scale",
-    ),
-    (
-        ["--comm", "local", "--arena", "small", "--robots", "2", "--set", "event.lazy=true"],
-        "event.lazy",
-    ),
+    ("--comm global --arena square --robots 2 --set model.p_s_scale=1.5", "model.p_s_scale"),
+    ("--comm local --arena small --robots 2 --set event.lazy=true", "event.lazy"),
 ]
 
 
 @pytest.mark.parametrize(("args", "needle"), BAD)
 def test_bad_input_is_one_line_exit_2_and_no_file(args, needle, tmp_path, capsys):
     with pytest.raises(SystemExit) as info:
-        raise SystemExit(_run(args, tmp_path)[0])
+        raise SystemExit(_run(shlex.split(args), tmp_path)[0])
     assert info.value.code == 2
     err = capsys.readouterr().err.strip()
     assert "\n" not in err
