@@ -5,11 +5,12 @@ probabilities the sensor runs measured (``--set model.rates.p_s=... p_r p_db p_c
 backend's mean learning time is within a factor of 4 of the sensor backend's.
 
 Measured (docs/sensor-backend.md, `benchmarks/sensor_rates.py --event`, seeds 1-3): the event
-backend is 1.8-3.1x slower (3.08 for this test's seed 2). The gap is not in the four rates, which match by construction, but in what the
-event model derives from geometry: one zone crossing per step (the sensor robots make 0.64)
-and a chance S_s/S_zone of passing over the patch when crossing its zone (~0.3; the sensor
-robots, which aim at zone centres where the patches lie, 0.45), so it forgets correct
-locations (rule 2) more often. In the big arena the same gap grows to ~20x.
+backend is 1.8-3.1x slower (3.08 for this test's seed 2). The gap is not in the four rates,
+which match by construction, but in what the event model derives from geometry: one zone
+crossing per step (the sensor robots make 0.64) and a chance S_s/S_zone of passing over the
+patch when crossing its zone (~0.3; the sensor robots, which aim at zone centres where the
+patches lie, 0.45), so it forgets correct locations (rule 2) more often. In the big arena the
+same gap grows to ~20x.
 """
 
 from __future__ import annotations
