@@ -600,11 +600,21 @@ def test_stdout_closed_early_is_no_traceback():
     assert "Traceback" not in err
 
 
+def _interruptible() -> None:
+    """As from a terminal: a shell's background job (no job control) starts with SIGINT
+    ignored, and its children inherit that; the runs these tests interrupt must not."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 def _long_run(out: Path) -> subprocess.Popen:
     argv = ["run", "--backend", "event", "--comm", "local", "--arena", "big", "--robots", "15"]
     argv += ["--period", "420", "--duration", "2100000", "--out", str(out)]
     return subprocess.Popen(
-        [*SWARMMAP, *argv], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True
+        [*SWARMMAP, *argv],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        preexec_fn=_interruptible,
     )
 
 
@@ -650,7 +660,12 @@ def test_sigint_while_writing_leaves_the_old_file_or_none(tmp_path):
     good = out.read_bytes()
     seen = set()
     for delay in (1.0, 2.0):
-        p = subprocess.Popen([*SWARMMAP, *argv], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+        p = subprocess.Popen(
+            [*SWARMMAP, *argv],
+            stdout=subprocess.DEVNULL,
+            stderr=subprocess.PIPE,
+            preexec_fn=_interruptible,
+        )
         time.sleep(delay)
         p.send_signal(signal.SIGINT)
         p.communicate(timeout=60)
