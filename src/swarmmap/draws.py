@@ -11,9 +11,8 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numpy.typing import NDArray
 
-__all__ = ["NEVER", "Exponential", "ExponentialRows", "Geometric", "Uniform", "inverse_rate"]
+__all__ = ["NEVER", "Geometric", "Uniform", "inverse_rate"]
 
 NEVER = 2**62
 """A waiting time, in steps, that never comes (the event's probability is 0)."""
@@ -78,39 +77,3 @@ class Uniform:
             self._buf = self._rng.random(self._size).tolist()
             self._size = min(2 * self._size, _LAST)
             return self._buf.pop()
-
-
-class Exponential(Uniform):
-    """Standard exponential variates, drawn in blocks."""
-
-    __slots__ = ()
-
-    def __call__(self) -> float:
-        try:
-            return self._buf.pop()
-        except IndexError:
-            self._buf = self._rng.standard_exponential(self._size).tolist()
-            self._size = min(2 * self._size, _LAST)
-            return self._buf.pop()
-
-
-class ExponentialRows:
-    """Rows of ``width`` standard exponential variates, drawn as blocks of rows."""
-
-    __slots__ = ("_block", "_next", "_rng", "_rows", "width")
-
-    def __init__(self, rng: np.random.Generator, width: int) -> None:
-        self._rng = rng
-        self.width = width
-        self._rows = 4
-        self._block: NDArray[np.float64] = np.empty((0, width))
-        self._next = 0
-
-    def __call__(self) -> NDArray[np.float64]:
-        if self._next == self._block.shape[0]:
-            self._block = self._rng.standard_exponential((self._rows, self.width))
-            self._rows = min(2 * self._rows, 256)
-            self._next = 0
-        row = self._block[self._next]
-        self._next += 1
-        return row
