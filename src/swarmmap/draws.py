@@ -33,47 +33,52 @@ def inverse_rate(p: float) -> float:
     return -1.0 / math.log1p(-p)
 
 
-class Geometric:
-    """Waiting times in steps (>= 1) of an event of probability ``p`` per step.
-
-    Drawn with ``Generator.geometric`` in blocks; ``p = 0`` gives :data:`NEVER`.
-    """
-
-    __slots__ = ("_buf", "_rng", "_size", "p")
-
-    def __init__(self, rng: np.random.Generator, p: float) -> None:
-        if not 0.0 <= p <= 1.0:
-            raise ValueError(f"probability {p!r} outside [0, 1]")
-        self._rng = rng
-        self.p = p
-        self._size = _FIRST
-        self._buf: list[int] = []
-
-    def __call__(self) -> int:
-        try:
-            return self._buf.pop()
-        except IndexError:
-            if self.p == 0.0:
-                return NEVER
-            self._buf = self._rng.geometric(self.p, self._size).tolist()
-            self._size = min(2 * self._size, _LAST)
-            return self._buf.pop()
-
-
-class Uniform:
-    """Uniform variates in [0, 1), drawn in blocks."""
+class _Blocks:
+    """Hands out the values of blocks drawn by :meth:`_block`, one at a time."""
 
     __slots__ = ("_buf", "_rng", "_size")
 
     def __init__(self, rng: np.random.Generator) -> None:
         self._rng = rng
         self._size = _FIRST
-        self._buf: list[float] = []
+        self._buf: list = []
 
-    def __call__(self) -> float:
+    def _block(self, size: int) -> list:
+        raise NotImplementedError
+
+    def __call__(self):  # type: ignore[no-untyped-def]
         try:
             return self._buf.pop()
         except IndexError:
-            self._buf = self._rng.random(self._size).tolist()
+            self._buf = self._block(self._size)
             self._size = min(2 * self._size, _LAST)
             return self._buf.pop()
+
+
+class Geometric(_Blocks):
+    """Waiting times in steps (>= 1) of an event of probability ``p`` per step.
+
+    Drawn with ``Generator.geometric`` in blocks; ``p = 0`` gives :data:`NEVER` (no draw).
+    """
+
+    __slots__ = ("p",)
+
+    def __init__(self, rng: np.random.Generator, p: float) -> None:
+        if not 0.0 <= p <= 1.0:
+            raise ValueError(f"probability {p!r} outside [0, 1]")
+        super().__init__(rng)
+        self.p = p
+
+    def _block(self, size: int) -> list[int]:
+        if self.p == 0.0:
+            return [NEVER] * size
+        return self._rng.geometric(self.p, size).tolist()
+
+
+class Uniform(_Blocks):
+    """Uniform variates in [0, 1), drawn in blocks."""
+
+    __slots__ = ()
+
+    def _block(self, size: int) -> list[float]:
+        return self._rng.random(size).tolist()
