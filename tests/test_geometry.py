@@ -115,3 +115,18 @@ def test_ring_index(config):
     assert ring.reshape(4, 4).tolist() == [[1, 1, 1, 1], [1, 0, 0, 1], [1, 0, 0, 1], [1, 1, 1, 1]]
     five = ZoneGrid.square(5 * 0.195, 5, 0.05)
     assert five.ring_index()[0].reshape(5, 5)[2].tolist() == [2, 1, 0, 1, 2]
+
+
+def test_zone_neighbours_are_adjacent(config):
+    nb = arena_from_config("small", config).zones.neighbours()
+    # ring 0, sector 0: outer ring and the two next sectors, no inner ring
+    assert sorted(z for z in nb[0] if z >= 0) == [1, 15, 16]
+    assert sorted(z for z in nb[16 * 2 + 5] if z >= 0) == [
+        16 + 5,
+        16 * 2 + 4,
+        16 * 2 + 6,
+        16 * 3 + 5,
+    ]
+    nb = arena_from_config("square", config).zones.neighbours()
+    assert sorted(z for z in nb[0] if z >= 0) == [1, 4]
+    assert sorted(z for z in nb[5] if z >= 0) == [1, 4, 6, 9]

@@ -16,7 +16,7 @@ from swarmmap.run.scenario import Streams
 from swarmmap.sensor import kernel
 from swarmmap.sensor.controller import body_velocity
 from swarmmap.sensor.params import pack, params_for
-from swarmmap.sensor.simulate import Simulation, zone_neighbours
+from swarmmap.sensor.simulate import Simulation
 from swarmmap.sensor.world import HIT_DB, HIT_NONE, HIT_WALL, World
 
 pytestmark = pytest.mark.sensor
@@ -173,23 +173,6 @@ def test_zone_of_twin_matches_geometry():
         want = sc.arena.zones.zone_of(pts[:, 0], pts[:, 1])
         got = [kernel.zone_of(x, y, pf, pi) for x, y in pts]
         assert list(want) == got
-
-
-def test_zone_neighbours_are_adjacent():
-    _, sc = _scenario("small")
-    nb = zone_neighbours(sc.arena)
-    # ring 0, sector 0: outer ring and the two next sectors, no inner ring
-    assert sorted(z for z in nb[0] if z >= 0) == [1, 15, 16]
-    assert sorted(z for z in nb[16 * 2 + 5] if z >= 0) == [
-        16 + 5,
-        16 * 2 + 4,
-        16 * 2 + 6,
-        16 * 3 + 5,
-    ]
-    _, sq = _scenario("square")
-    nb = zone_neighbours(sq.arena)
-    assert sorted(z for z in nb[0] if z >= 0) == [1, 4]
-    assert sorted(z for z in nb[5] if z >= 0) == [1, 4, 6, 9]
 
 
 def test_body_velocity_lands_on_the_arc():

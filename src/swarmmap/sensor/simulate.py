@@ -30,50 +30,14 @@ from swarmmap.sensor.radio import Broadcast, Radio
 from swarmmap.sensor.sensors import compass
 from swarmmap.sensor.world import World, random_poses
 from swarmmap.world.environment import Objects
-from swarmmap.world.geometry import Arena
 from swarmmap.world.memory import SEEN, STALE, Memory
 
-__all__ = ["Observer", "Simulation", "simulate", "warm_up", "zone_neighbours"]
+__all__ = ["Observer", "Simulation", "simulate", "warm_up"]
 
 Observer = Callable[["Simulation", float, NDArray[np.int64]], None]
 """Called after every cycle with the simulation, the time [s] and that cycle's events."""
 
 _BLOCK_DRAWS = 1 << 15  # noise drawn per block: cycles per block = this / n, at most 512
-
-
-def zone_neighbours(arena: Arena) -> NDArray[np.int64]:
-    """The up-to-4 neighbours of every zone (-1 pads), shape (n_zones, 4).
-
-    Round arenas: the zones across each border, inner and outer ring, next sector either way.
-    Square arena: the four cells sharing a side.
-    """
-    zones = arena.zones
-    out = np.full((zones.n_zones, 4), -1, dtype=np.int64)
-    if zones.shape == "round":
-        rings, sectors = zones.rings, zones.sectors
-        for ring in range(rings):
-            for s in range(sectors):
-                cand = []
-                if ring > 0:
-                    cand.append((ring - 1) * sectors + s)
-                if ring < rings - 1:
-                    cand.append((ring + 1) * sectors + s)
-                if sectors > 1:
-                    cand.append(ring * sectors + (s + 1) % sectors)
-                    cand.append(ring * sectors + (s - 1) % sectors)
-                cand = list(dict.fromkeys(c for c in cand if c != ring * sectors + s))
-                out[ring * sectors + s, : len(cand)] = cand
-    else:
-        g = zones.rings
-        for row in range(g):
-            for col in range(g):
-                cand = [
-                    (row + dr) * g + col + dc
-                    for dr, dc in ((-1, 0), (1, 0), (0, -1), (0, 1))
-                    if 0 <= row + dr < g and 0 <= col + dc < g
-                ]
-                out[row * g + col, : len(cand)] = cand
-    return out
 
 
 class Simulation:
@@ -140,7 +104,7 @@ class Simulation:
         self.wl = np.array(p.avoidance_left)
         self.wr = np.array(p.avoidance_right)
         self.zcent = np.array(arena.zones.centres_m, dtype=float)
-        self.znb = zone_neighbours(arena)
+        self.znb = arena.zones.neighbours()
         self.zring, self.ring_area = zone_rings(arena)
         self.patch_xy = np.zeros((max(n_obj, 1), 2))
         self.patch_zone = np.full(max(n_obj, 1), -1, dtype=np.int64)

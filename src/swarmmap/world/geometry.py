@@ -111,6 +111,40 @@ class ZoneGrid:
             z = row * self.rings + col
         return int(z) if z.ndim == 0 else z
 
+    def neighbours(self) -> NDArray[np.int64]:
+        """The up-to-4 neighbours of every zone (-1 pads), shape (n_zones, 4): the zones a
+        robot's memory-based exploration chooses among (section 2.3).
+
+        Round arenas: the zones across each border, inner and outer ring, next sector either way.
+        Square arena: the four cells sharing a side.
+        """
+        out = np.full((self.n_zones, 4), -1, dtype=np.int64)
+        if self.shape == "round":
+            rings, sectors = self.rings, self.sectors
+            for ring in range(rings):
+                for s in range(sectors):
+                    cand = []
+                    if ring > 0:
+                        cand.append((ring - 1) * sectors + s)
+                    if ring < rings - 1:
+                        cand.append((ring + 1) * sectors + s)
+                    if sectors > 1:
+                        cand.append(ring * sectors + (s + 1) % sectors)
+                        cand.append(ring * sectors + (s - 1) % sectors)
+                    cand = list(dict.fromkeys(c for c in cand if c != ring * sectors + s))
+                    out[ring * sectors + s, : len(cand)] = cand
+        else:
+            g = self.rings
+            for row in range(g):
+                for col in range(g):
+                    cand = [
+                        (row + dr) * g + col + dc
+                        for dr, dc in ((-1, 0), (1, 0), (0, -1), (0, 1))
+                        if 0 <= row + dr < g and 0 <= col + dc < g
+                    ]
+                    out[row * g + col, : len(cand)] = cand
+        return out
+
     @classmethod
     def polar(cls, radius_m: float, rings: int, sectors: int, patch_radius_m: float) -> ZoneGrid:
         """Polar grid of ``rings`` equal-width rings by ``sectors`` equal sectors."""
