@@ -879,19 +879,24 @@ def cmd_pdb(a) -> int:
 
 def cmd_status(a) -> int:
     cache = Cache()
-    counts: dict[tuple, list[int]] = defaultdict(lambda: [0, 0, 0])
+    counts: dict[tuple, list[int]] = defaultdict(lambda: [0, 0, 0, 0])
     cpu = defaultdict(float)
     for reading, point, backend in itertools.product(READINGS, points(), a.backends):
         sp = point.sim(backend, reading, 1)
         done = _runs_of(cache, backend, sp)
         c = counts[(backend, point.figure)]
         c[0] += 1
-        c[1] += bool(done) and (_settled(point, done) or len(done) >= point.rounds(backend)[2])
-        c[2] += len(done)
+        met = bool(done) and _settled(point, done)
+        c[1] += met
+        c[2] += not met and len(done) >= max(point.rounds(backend)[2], a.most or 0)
+        c[3] += len(done)
     for backend in a.backends:
         cpu[backend] = sum(r.get("cpu_s", 0.0) for r in cache.data[backend].values())
-    for (backend, fig), (n, settled, runs) in sorted(counts.items()):
-        print(f"{backend} {fig}: {settled}/{n} reading-points settled, {runs} runs")
+    for (backend, fig), (n, met, capped, runs) in sorted(counts.items()):
+        print(
+            f"{backend} {fig}: {met}/{n} reading-points met the goal, {capped} stopped at the"
+            f" most runs, {n - met - capped} still adding rounds; {runs} runs"
+        )
     for backend, s in cpu.items():
         print(f"{backend}: {len(cache.data[backend])} distinct runs, {s / 60:.1f} CPU-min")
     return 0
@@ -910,6 +915,7 @@ def main(argv: Iterable[str] | None = None) -> int:
         if name == "run":
             s.add_argument("--only", metavar="READING", help="this reading's points alone")
             s.add_argument("--figures", nargs="+", default=(), help="these figures' points alone")
+        if name in ("run", "status"):
             s.add_argument("--most", type=int, help="raise every point's most replicas to this")
         if name == "score":
             s.add_argument("--late", action="store_true",
