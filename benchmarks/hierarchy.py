@@ -120,7 +120,15 @@ def main() -> None:
         overlay["model"]["rates"]["p_s"] = entry["config"]["analytic"]["model"]["rates"]["p_s"]
     cfg = validate(apply_overrides(overlay, a.event_set))
     ev_keys = {
-        k: cfg["event"][k] for k in ("crossings_per_step", "see_given_crossing", "jamming_window_s")
+        k: cfg["event"][k]
+        for k in (
+            "crossings_per_step",
+            "see_given_crossing",
+            "jamming_window_s",
+            "exploration",
+            "walk_back",
+            "walk_follow",
+        )
     }
     print(
         f"# {a.arena} ({comm}); measured at {a.measure} robots, {a.cal_runs} x "

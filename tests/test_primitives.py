@@ -102,3 +102,26 @@ def test_jamming_window_law():
         assert primitives.jamming_window(jammed, runs) == pytest.approx(w, rel=1e-9)
     assert primitives.jamming_window(0.0, runs) == 0.0
     assert primitives.jamming_window(5.0, [(10.0, 1, 100.0)]) == 0.0  # one robot never jams
+
+
+def test_the_exploration_walks_shares_are_recovered():
+    """The walk's shares of going back and of entering a least crossed neighbour, fed to the
+    event backend, come back from the calibration's measurement within their intervals, and
+    the calibration's overlay with ``exploration: walk`` feeds them back."""
+    back, follow = 0.15, 0.6
+    walk = [
+        "event.exploration=walk",
+        "event.crossings_per_step=2.5",
+        f"event.walk_back={back}",
+        f"event.walk_follow={follow}",
+    ]
+    m, _zr, _sc, batch = _measured("global", "square", 2, walk, duration=600.0)
+    p = {k: v.as_dict() for k, v in m["primitives"].items()}
+    _inside(p["walk_back"], back)
+    _inside(p["walk_follow"], follow)
+    cfg = load_config(overrides=["beyond.calibration.exploration=walk"])
+    doc = calibration.write_rates([batch], cfg, "/dev/null")
+    event = calibration.calibrated_config(cfg, doc, "square", "event")["event"]
+    assert event["exploration"] == "walk"
+    assert event["walk_back"] == pytest.approx(p["walk_back"]["value"])
+    assert event["walk_follow"] == pytest.approx(p["walk_follow"]["value"])

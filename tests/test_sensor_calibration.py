@@ -181,3 +181,35 @@ def test_the_exploration_memory_is_the_square_arenas_gap(square):
 def test_event_agrees_with_the_sensor_in_the_square_arena(square):
     sensor, _, event = square
     assert _agree(event, sensor)
+
+
+def _walk_shares(memory: bool) -> dict[str, tuple[float, float]]:
+    """The sensor robots' walk shares (back; least crossed, of the moves with a choice) over 2
+    runs of 300 s, 4 robots, square arena, global communication."""
+    cfg = load_config(overrides=[f"sensor.exploration.memory={str(memory).lower()}"])
+    specs = [
+        RunSpec("sensor", "global", "square", 4, duration_s=300.0, seed=44, replica=i)
+        for i in range(2)
+    ]
+    total = {"back": [0.0, 0.0], "least": [0.0, 0.0]}
+    for out in run_batch(specs, cfg):
+        for k, (count, exposure) in out["extra"]["walk_counts"].items():
+            total[k][0] += count
+            total[k][1] += exposure
+    return {k: (c, n) for k, (c, n) in total.items()}
+
+
+def _z(a: tuple[float, float], b: tuple[float, float]) -> float:
+    """Two-proportion z statistic of a over b."""
+    pa, pb = a[0] / a[1], b[0] / b[1]
+    pool = (a[0] + b[0]) / (a[1] + b[1])
+    return (pa - pb) / np.sqrt(pool * (1 - pool) * (1 / a[1] + 1 / b[1]))
+
+
+def test_the_walk_shares_measure_the_exploration_memory():
+    """With its memory a sensor robot enters a least crossed neighbour more often and turns
+    back less often than without it (the shares the calibration feeds the event backend's
+    exploration walk, docs/hierarchy.md)."""
+    memory, none = _walk_shares(True), _walk_shares(False)
+    assert _z(memory["least"], none["least"]) > 3
+    assert _z(none["back"], memory["back"]) > 3

@@ -236,6 +236,40 @@ properties:
           Schedule every zone crossing as its own event instead of drawing the ones without
           detection lazily: the slow reference of the lazy scheme, same distribution of every
           output (tests/test_events_lazy.py).
+      exploration:
+        type: string
+        enum: [independent, walk]
+        default: independent
+        description: >
+          How a robot's zone crossings are drawn. independent: each zone on its own clock, at
+          its crossing probability per step (section 3's independent trials; the lazy scheme).
+          walk: each robot is in one zone and moves to a neighbouring zone at
+          event.crossings_per_step per step; with probability event.walk_follow the zone it
+          moves to is the neighbour it has crossed least often so far (ties drawn), as the
+          memory-based exploration of section 2.3 aims, else a neighbour drawn uniformly. An
+          entered occupied zone is seen with probability event.see_given_crossing (null: P_s *
+          A / (event.crossings_per_step * S_zone)); rule 2 fires as event.forgetting says.
+          Normal mode only (not --ideal); docs/event-backend.md, "The exploration walk".
+      walk_follow:
+        type: ["number", "null"]
+        minimum: 0
+        maximum: 1
+        default: 1.0
+        description: >
+          With event.exploration walk: the chance that a move with a choice (neighbours
+          crossed unequally often) enters a least crossed one (1: always, section 2.3's rule
+          read literally; null: every neighbour alike, a walk without memory). Measured by the calibration: the share of the sensor robots' zone
+          changes with a choice that enter a least crossed neighbour (docs/hierarchy.md).
+      walk_back:
+        type: ["number", "null"]
+        minimum: 0
+        maximum: 1
+        default: null
+        description: >
+          With event.exploration walk: the chance that a move goes back to the zone the robot
+          came from; the other moves choose among the other neighbours. null: the zone it came
+          from is an option like any other. Measured by the calibration: the share of the
+          sensor robots' zone changes that go back (docs/hierarchy.md).
   sensor:
     type: object
     additionalProperties: false
@@ -586,6 +620,15 @@ properties:
             description: >
               Also give the event backend the measured jamming window (event.jamming_window_s,
               global communication); false: one model step.
+          exploration:
+            type: string
+            enum: [independent, walk]
+            default: independent
+            description: >
+              How the calibrated event backend crosses zones: independent, its per-zone clocks;
+              walk, the exploration walk (event.exploration) with the measured shares of going
+              back and of entering a least crossed neighbour (event.walk_back,
+              event.walk_follow). docs/hierarchy.md measures both against the sensor backend.
           analytic_variants:
             type: array
             items: {type: string, enum: [as_printed, consistent]}

@@ -21,6 +21,9 @@ independent process: per robot and object (sightings), per pair of robots, per r
 rule 2, which matters only when someone reads the entry, so they are drawn lazily when it is
 read (docs/event-backend.md explains why the distribution of every output is unchanged).
 ``event.plain`` schedules every crossing instead: the slow reference the tests compare with.
+``event.exploration: walk`` replaces the per-zone crossing clocks with each robot's walk on the
+zone graph (:mod:`swarmmap.events.walk`), every move scheduled; sightings then come from the
+moves, as in the plain scheme.
 
 ``event.forgetting`` chooses where rule 2 fires (section 2.3, "crosses a location given by
 theta, rho"): ``zone``, on every crossing without detection of a zone with w > 0 (an occupied
@@ -37,8 +40,10 @@ from collections.abc import Callable, Iterator
 import numpy as np
 from simpy.core import StopSimulation
 
+from swarmmap.errors import ConfigError
 from swarmmap.events import kernels
 from swarmmap.events.clock import Clock, Timer, at, stop_after_current
+from swarmmap.events.walk import Walk
 from swarmmap.events.zones import event_options, zone_rates
 from swarmmap.run.scenario import Scenario, Streams
 from swarmmap.run.trace import DatabaseTrace, Outcome
@@ -113,6 +118,16 @@ class Simulation:
         self.rates = rates = zone_rates(scenario, weights)
         self.plain = bool(opts["plain"])
         self.ideal = bool(scenario.ideal)
+        walk = opts["exploration"] == "walk"
+        if walk and (self.ideal or self.plain):
+            raise ConfigError(
+                "event.exploration",
+                "walk",
+                "independent with --ideal (its sightings do not come from crossings) or with"
+                " event.plain (its own scheduled crossings)",
+            )
+        # Every crossing scheduled: the plain scheme, or the walk's moves.
+        self.explicit = self.plain or walk
         self.local = scenario.comm == "local"
         self.forget_broadcast = not self.local and opts["global_forgetting"] == "broadcast"
         self.spot = opts["forgetting"] == "spot"
@@ -131,7 +146,7 @@ class Simulation:
             (kernels.SPOT if self.spot else 0)
             | (kernels.IDEAL if self.ideal else 0)
             | (kernels.LOCAL if self.local else 0)
-            | (kernels.TRACK if self.forget_broadcast and not self.plain else 0)
+            | (kernels.TRACK if self.forget_broadcast and not self.explicit else 0)
         )
         self._wt = np.zeros((2, n, nz))
         self._w, self._tau = self._wt  # every worker's w and tau, one row per robot
@@ -170,6 +185,12 @@ class Simulation:
         self.steps = 0
 
         self._streams = streams
+        self.walk = (
+            Walk(arena.zones, n, float(opts["crossings_per_step"]), opts["walk_follow"],
+                 opts["walk_back"], streams.motion)
+            if walk
+            else None
+        )  # fmt: skip
         self._refill()
         self._geometric: dict[tuple[str, float], Geometric] = {}
         # Waiting times of the fixed-rate processes (a source per stream and probability).
@@ -196,6 +217,9 @@ class Simulation:
         self._stop_step = 0
 
         self.n_cross_ring = [0] * rates.n_rings
+        #: Scheduled crossings of occupied zones that saw the object, and all of them (normal
+        #: mode): P(see | crossing) as the sensor backend counts it.
+        self.see_counts = [0, 0]
         self.n_sighting = 0
         self.n_meeting = 0
         self.n_db = 0
@@ -340,7 +364,7 @@ class Simulation:
         if out:
             self._after(out, step)
         self.n_sighting += 1
-        if self.forget_broadcast and not self.plain:
+        if self.forget_broadcast and not self.explicit:
             self._update_active(r, z, step, SIGHTING)
 
     def _broadcast(self, r: int, z: int, w: float, tau: float, step: int) -> None:
@@ -427,6 +451,9 @@ class Simulation:
         never sees, and never forgets an occupied zone."""
         self.n_cross_ring[self._ring[z]] += 1
         occupied = self.obj_at[z] >= 0
+        seen = self.n_sighting
+        if occupied and not self.ideal:
+            self.see_counts[1] += 1
         if self.spot:
             # Ideal: crossings neither see nor forget (spot passes have their own clocks).
             if not self.ideal and self._u_sense() < self._see[z]:  # over the spot
@@ -434,11 +461,11 @@ class Simulation:
                     self.sight(r, z, step)
                 else:
                     self._forget_plain(r, z, step)
-            return
-        if occupied and not self.ideal and self._u_sense() < self._see[z]:
+        elif occupied and not self.ideal and self._u_sense() < self._see[z]:
             self.sight(r, z, step)
         elif not (occupied and self.ideal):
             self._forget_plain(r, z, step)
+        self.see_counts[0] += self.n_sighting - seen
 
     def _forget_plain(self, r: int, z: int, step: int) -> None:
         """Rule 2 for robot r's entry of zone z, if w > 0 (``event.plain``)."""
@@ -478,7 +505,7 @@ class Simulation:
         if old == new:
             return
         acc = step - 1
-        lazy = not self.plain
+        lazy = not self.explicit
         if lazy:
             self.settle_zone(old, acc)
             self.settle_zone(new, acc)
@@ -550,6 +577,14 @@ class Simulation:
         g = self._geo("motion", float(self.rates.cross[z]))()
         Timer(self.env, g, ev.payload, self._on_crossing_plain)
 
+    def _on_move(self, ev: Timer) -> None:
+        r = ev.payload
+        walk = self.walk
+        assert walk is not None
+        step = int(ev.due)
+        self.cross(r, walk.move(r), step)
+        self._timer(walk.next_move(r) + SIGHTING, self._on_move, r)
+
     def _on_spot_plain(self, ev: Timer) -> None:
         r, z = ev.payload
         self.spot_pass(r, z, int(ev.due))
@@ -597,7 +632,11 @@ class Simulation:
                     for z in range(nz):
                         g = self._sight_src[z]()
                         self._timer(g + CROSSING, self._on_spot_plain, (r, z))
-        if self.ideal or not self.plain:
+        if self.walk is not None:
+            self._base.fill(NEVER)
+            for r in range(n):
+                self._timer(self.walk.next_move(r) + SIGHTING, self._on_move, r)
+        if self.ideal or not self.explicit:
             for r in range(n):
                 for i, z in enumerate(self.objects.zones):
                     src = self._ideal_sight if self.ideal else self._sight_src[z]
@@ -624,7 +663,7 @@ class Simulation:
 
     def _finish_counts(self) -> list[int]:
         """Crossings per ring: scheduled ones, plus the lazily drawn ones (section: settle)."""
-        if not self.plain:
+        if not self.explicit:
             for r in range(self.n_robots):
                 self.settle_all(r, self.steps)
             if self.spot:
@@ -653,7 +692,7 @@ class Simulation:
         by kind: a static run, normal mode, zone forgetting, and no crossing scheduled (global
         broadcast forgetting schedules those of the zones with w > 1)."""
         if (
-            self.plain
+            self.explicit
             or self.ideal
             or self.spot
             or self.scenario.period_s is not None
@@ -738,6 +777,8 @@ class Simulation:
                 "window_s": self.step_s / self.slots,
             },
             "crossings_per_ring": per_ring,
+            "walk_counts": None if self.walk is None else self.walk.shares,
+            "see_counts": self.see_counts if self.explicit and not self.ideal else None,
             "crossing_rate_per_ring": [
                 c / (robot_steps * m) if robot_steps else 0.0
                 for c, m in zip(per_ring, zones_per_ring, strict=True)

@@ -90,8 +90,18 @@ __all__ = [
 FS_EX, FS_EY, FS_TURN, FS_TDIR, FS_VL, FS_VR, FS_PSI, FS_SLOW = range(8)
 N_FS = 8
 # ist columns
-IS_EZONE, IS_VISIT, IS_GROUND, IS_TZONE, IS_WALL, IS_TVISIT, IS_SPOT, IS_SPOTSEEN = range(8)
-N_IS = 8
+(
+    IS_EZONE,
+    IS_VISIT,
+    IS_GROUND,
+    IS_TZONE,
+    IS_WALL,
+    IS_TVISIT,
+    IS_SPOT,
+    IS_SPOTSEEN,
+    IS_TPREV,  # the true zone before the current one (-1: none yet)
+) = range(9)
+N_IS = 9
 
 # Event types handed to Python: (type, a, b).
 EV_SIGHT = 1  # worker a's ground sensor finds a patch; b = its estimated zone
@@ -139,8 +149,12 @@ NM_UNIF = 2
     ST_ESCAPES,
     ST_OCC_VISITS,
     ST_OCC_VISITS_SEEN,
-) = range(29)
-N_STATS = 29
+    ST_MOVES,  # true-zone changes of a robot with a zone before the one it leaves
+    ST_MOVES_BACK,  # ... back into that zone
+    ST_MOVES_CHOICE,  # ... elsewhere, from a zone whose other neighbours' counts differ
+    ST_MOVES_LEAST,  # ... of those, into a neighbour it had crossed least (of the others)
+) = range(33)
+N_STATS = 33
 
 
 @numba.njit(cache=True)
@@ -342,10 +356,28 @@ def cycle(  # the fused kernel takes every array it touches; see the module docs
             if old_tz >= 0:
                 stats[ST_TRUE_CROSS] += 1.0
                 ring_cross[zring[tz]] += 1.0
+                prev = ist[i, IS_TPREV]
+                if prev >= 0:  # the exploration walk's shares (events.walk)
+                    stats[ST_MOVES] += 1.0
+                    if tz == prev:
+                        stats[ST_MOVES_BACK] += 1.0
+                    else:
+                        least = -1
+                        most = -1
+                        for nb in znb[old_tz]:
+                            if nb >= 0 and nb != prev:
+                                c = cnt[i, nb]
+                                least = c if least < 0 else min(least, c)
+                                most = max(most, c)
+                        if least < most:
+                            stats[ST_MOVES_CHOICE] += 1.0
+                            if cnt[i, tz] <= least:
+                                stats[ST_MOVES_LEAST] += 1.0
                 for o in range(n_obj):
                     if patch_zone[o] == old_tz:  # a visit of an occupied zone ends
                         stats[ST_OCC_VISITS] += 1.0
                         stats[ST_OCC_VISITS_SEEN] += ist[i, IS_TVISIT]
+            ist[i, IS_TPREV] = old_tz
             ist[i, IS_TZONE] = tz
             ist[i, IS_TVISIT] = 0
         if under >= 0:
@@ -474,6 +506,7 @@ def new_state(n: int, n_zones: int, n_obj: int) -> dict[str, np.ndarray]:
     ist[:, IS_EZONE] = -1
     ist[:, IS_TZONE] = -1
     ist[:, IS_SPOT] = -1
+    ist[:, IS_TPREV] = -1
     return {
         "fs": np.zeros((n, N_FS)),
         "ist": ist,

@@ -150,6 +150,12 @@ def measurements(
         "crossings_per_step": stats[kernel.ST_TRUE_CROSS] / (n_robots * steps) if steps else 0.0,
         "see_given_crossing": _rate(stats[kernel.ST_OCC_VISITS_SEEN], stats[kernel.ST_OCC_VISITS]),
         "see_counts": [float(stats[kernel.ST_OCC_VISITS_SEEN]), float(stats[kernel.ST_OCC_VISITS])],
+        # the exploration walk's shares (events.walk), as (count, exposure): moves back, and
+        # moves elsewhere with a choice (counts that differ) into a least crossed neighbour
+        "walk_counts": {
+            "back": [float(stats[kernel.ST_MOVES_BACK]), float(stats[kernel.ST_MOVES])],
+            "least": [float(stats[kernel.ST_MOVES_LEAST]), float(stats[kernel.ST_MOVES_CHOICE])],
+        },
         "forgetting_counts": {
             "free": [float(free_exits), float(n_robots * steps * free_zones)],
             "occupied": [float(occupied_exits), float(n_robots * steps * n_objects)],

@@ -15,11 +15,16 @@ leaves implicit, and the sensor backend measures each (docs/hierarchy.md):
   at which it forgets a correct location (the event backend's cross * (1 - see));
 - ``p_db_occupancy``: P_db read as the fraction of time within the database's disc, beside
   ``p_db`` read as meetings (section 4.1 enlarged S_db to match its meetings);
+- ``walk_back``, ``walk_follow``: of a robot's true-zone changes, the share that go back to the
+  zone it came from, and of the others with a choice (neighbours crossed unequally often) the
+  share that enter a least crossed neighbour: the exploration walk's ``event.walk_back`` and
+  ``event.walk_follow`` (:mod:`swarmmap.events.walk`, which counts them alike);
 - ``jamming_window_s``: global communication, how close two broadcasts must be to collide
   (:func:`jamming_window`; the event backend's ``event.jamming_window_s``, one step by default).
 
 Each run result carries its counts (``extra.see_counts``, ``extra.forgetting_counts``,
-``extra.db_occupancy_counts``, ``extra.jamming``, ``extra.crossings_per_ring``: sensor runs, and
+``extra.db_occupancy_counts``, ``extra.jamming``, ``extra.crossings_per_ring``,
+``extra.walk_counts``: sensor runs, and
 event runs where the event backend can count them); runs are pooled by summing counts and
 exposures. Intervals: Clopper-Pearson for the proportions (with the between-run t interval, as
 for the four rates), exact Poisson for the crossing rates, and for the jamming window the
@@ -45,7 +50,14 @@ __all__ = [
     "seconds",
 ]
 
-PROPORTIONS = ("see_given_crossing", "forgetting_free", "forgetting_occupied", "p_db_occupancy")
+PROPORTIONS = (
+    "see_given_crossing",
+    "forgetting_free",
+    "forgetting_occupied",
+    "p_db_occupancy",
+    "walk_back",
+    "walk_follow",
+)
 """The primitives measured as events per exposure (pooled like the four rates)."""
 
 
@@ -93,6 +105,10 @@ def primitive_counts(result: Mapping[str, Any]) -> dict[str, tuple[float, float]
     occ = extra.get("db_occupancy_counts")
     if occ is not None and occ[1] > 0:
         out["p_db_occupancy"] = (float(occ[0]), float(occ[1]))
+    walk = extra.get("walk_counts") or {}
+    for share, name in (("back", "walk_back"), ("least", "walk_follow")):
+        if share in walk and walk[share][1] > 0:
+            out[name] = (float(walk[share][0]), float(walk[share][1]))
     return out
 
 

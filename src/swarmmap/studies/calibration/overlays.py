@@ -67,8 +67,8 @@ RATES_COLUMNS = (
 )
 
 
-def _num(x: float) -> str:
-    return repr(float(x))
+def _num(x: float | str) -> str:
+    return x if isinstance(x, str) else repr(float(x))
 
 
 def _overrides(overlay: Mapping[str, Any], prefix: str = "") -> list[str]:
@@ -182,9 +182,10 @@ def _event_overlay(
 
 def _geometric_primitives(
     config: Mapping[str, Any], arena: str, geo: Mapping[str, float]
-) -> dict[str, float]:
+) -> dict[str, float | None]:
     """What the event backend assumes, by default, for each primitive of
-    :data:`~swarmmap.studies.lower.PROPORTIONS` (means over the usable zones)."""
+    :data:`~swarmmap.studies.lower.PROPORTIONS` (means over the usable zones; None for the
+    walk's shares, which its default independent crossings do not have)."""
     ar = arena_from_config(arena, config)
     zone_share = np.asarray(ar.zones.areas_m2) / ar.area_m2
     usable = _usable(config, arena)
@@ -194,6 +195,8 @@ def _geometric_primitives(
         "forgetting_free": lower.mean_usable(zone_share, usable),
         "forgetting_occupied": lower.mean_usable(zone_share * (1 - see), usable),
         "p_db_occupancy": geo["p_db"],
+        "walk_back": None,
+        "walk_follow": None,
     }
 
 
@@ -214,7 +217,9 @@ def _forgetting_overlay(
     of an estimated zone, which odometry makes more frequent than true crossings). With
     ``see_given_crossing``: 1 - (forgetting rate of an occupied zone) / (that of a free one),
     the chance that a crossing of an occupied zone does not forget it. With ``jamming_window``:
-    the measured jamming window (global communication).
+    the measured jamming window (global communication). With ``exploration: walk``: the
+    exploration walk (:mod:`swarmmap.events.walk`) with the measured shares, seeing an entered
+    object with the measured P(see | crossing).
     """
     cal = config["beyond"]["calibration"]
     extra: dict[str, Any] = {}
@@ -238,6 +243,17 @@ def _forgetting_overlay(
             extra["see_given_crossing"] = max(0.0, 1.0 - occ["value"] / free["value"])
     if cal["jamming_window"] and jam is not None and jam["value"] > 0:
         extra["jamming_window_s"] = float(jam["value"])
+    back, follow = prims.get("walk_back"), prims.get("walk_follow")
+    see = prims.get("see_given_crossing")
+    if cal["exploration"] == "walk" and back and follow and see:
+        # The walk sees on entering an occupied zone: the measured P(see | crossing) of true
+        # zones, so that P_s is the walk's outcome, not an input.
+        extra.update(
+            exploration="walk",
+            walk_back=back["value"],
+            walk_follow=follow["value"],
+            see_given_crossing=see["value"],
+        )
     return crossings, extra
 
 

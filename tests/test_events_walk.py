@@ -1,0 +1,108 @@
+"""The event backend's exploration walk (event.exploration: walk, swarmmap.events.walk).
+
+A robot is in one zone and moves to a neighbour at event.crossings_per_step per step: back to
+the zone it came from with probability walk_back, else into a least crossed neighbour with
+probability walk_follow (when the neighbours' counts differ). Sightings come from the moves: an
+entered occupied zone is seen with probability event.see_given_crossing.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from scipy import stats
+
+from _events_helpers import simulation
+from swarmmap.config import load_config
+from swarmmap.errors import ConfigError
+from swarmmap.events.walk import Walk
+from swarmmap.run.experiment import RunSpec, run
+from swarmmap.world.geometry import arena_from_config
+
+
+def _square():
+    return arena_from_config("square", load_config()).zones
+
+
+def test_moves_enter_neighbours_and_are_counted():
+    zones = _square()
+    nb = zones.neighbours()
+    walk = Walk(zones, 3, 2.0, 0.5, 0.2, np.random.default_rng(1))
+    for _ in range(600):
+        for r in range(3):
+            here = walk.zone[r]
+            assert walk.move(r) in nb[here]
+    # every move counted once, plus the start zone
+    assert walk.counts.sum() == 3 * 600 + 3
+    assert walk.shares["back"][1] == 3 * 599
+
+
+def test_the_gaps_give_the_crossings_per_step():
+    walk = Walk(_square(), 1, 2.5, 1.0, None, np.random.default_rng(2))
+    moves = 20000
+    last = [walk.next_move(0) for _ in range(moves)][-1]
+    # a Poisson process at 2.5 a step: 20000 moves in 8000 steps, sd sqrt(20000) / 2.5
+    assert abs(last - moves / 2.5) < 4 * np.sqrt(moves) / 2.5
+
+
+def test_following_the_least_crossed_neighbour_sweeps_the_arena_sooner():
+    """Section 2.3's memory: a walk that always enters a least crossed neighbour has visited
+    all 16 zones of the square after fewer moves than a walk without memory (follow None:
+    any neighbour alike)."""
+
+    def cover(follow: float | None, seed: int) -> int:
+        walk = Walk(_square(), 1, 1.0, follow, None, np.random.default_rng(seed))
+        seen = {walk.zone[0]}
+        moves = 0
+        while len(seen) < 16:
+            seen.add(walk.move(0))
+            moves += 1
+        return moves
+
+    memory = [cover(1.0, s) for s in range(200)]
+    memoryless = [cover(None, s) for s in range(200)]
+    assert stats.mannwhitneyu(memory, memoryless, alternative="less").pvalue < 1e-6
+    assert min(memory) >= 15
+
+
+def test_sightings_come_from_the_moves():
+    """One robot, four objects in the square (16 equal zones), see_given_crossing s: the walk
+    visits the zones evenly, so each object is seen at crossings_per_step / 16 * s per step;
+    the run's sighting rate P_s is within 4 standard errors of it."""
+    per_step, see = 2.0, 0.5
+    cfg = load_config(
+        overrides=[
+            "event.exploration=walk",
+            f"event.crossings_per_step={per_step}",
+            f"event.see_given_crossing={see}",
+            "event.walk_back=0.1",
+            "event.walk_follow=0.5",
+        ]
+    )
+    spec = RunSpec("event", "global", "square", 1, duration_s=3000.0, seed=5)
+    out = run(spec, cfg)
+    steps = out["extra"]["steps"]
+    expected = per_step / 16 * see
+    se = np.sqrt(expected / (steps * 4))
+    assert abs(out["rates"]["p_s"] - expected) < 4 * se
+    seen, entries = out["extra"]["see_counts"]
+    assert stats.binomtest(int(seen), int(entries), see).pvalue > 1e-3
+
+
+def test_a_walk_run_is_reproducible():
+    cfg = load_config(overrides=["event.exploration=walk", "event.crossings_per_step=2.0"])
+    spec = RunSpec("event", "local", "small", 3, seed=11, replica=2)
+    first, second = run(spec, cfg), run(spec, cfg)
+    for out in (first, second):
+        out.pop("cpu_s", None)
+    assert first == second
+    assert first["extra"]["walk_counts"]["back"][1] > 0
+
+
+@pytest.mark.parametrize(
+    ("overrides", "ideal"),
+    [(("event.exploration=walk",), True), (("event.exploration=walk", "event.plain=true"), False)],
+)
+def test_the_walk_refuses_the_ideal_and_plain_schemes(overrides, ideal):
+    with pytest.raises(ConfigError, match=r"event\.exploration"):
+        simulation(overrides=overrides, ideal=ideal)
