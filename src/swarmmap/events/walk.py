@@ -80,11 +80,15 @@ class Walk:
         #: The shares the sensor backend measures, as (count, exposure) (module docstring).
         self.shares = {"back": [0, 0], "least": [0, 0]}
 
+    def next_time(self, r: int) -> float:
+        """The time of robot r's next move [steps], on its continuous clock."""
+        self._clock[r] += self._rng.standard_exponential() * self._mean_gap
+        return self._clock[r]
+
     def next_move(self, r: int) -> int:
         """The step in which robot r's next move falls (steps are 1-based: time (k-1, k] is
         step k)."""
-        self._clock[r] += self._rng.standard_exponential() * self._mean_gap
-        return max(1, math.ceil(self._clock[r]))
+        return max(1, math.ceil(self.next_time(r)))
 
     def move(self, r: int) -> int:
         """Move robot r to a neighbour of its zone; returns the zone it entered."""
