@@ -119,9 +119,12 @@ def test_the_exploration_walks_shares_are_recovered():
     p = {k: v.as_dict() for k, v in m["primitives"].items()}
     _inside(p["walk_back"], back)
     _inside(p["walk_follow"], follow)
-    cfg = load_config(overrides=["beyond.calibration.exploration=walk"])
-    doc = calibration.write_rates([batch], cfg, "/dev/null")
-    event = calibration.calibrated_config(cfg, doc, "square", "event")["event"]
-    assert event["exploration"] == "walk"
-    assert event["walk_back"] == pytest.approx(p["walk_back"]["value"])
-    assert event["walk_follow"] == pytest.approx(p["walk_follow"]["value"])
+    see = p["see_given_crossing"]["value"]
+    for mode, fed in (("walk_shares", (p["walk_back"]["value"], p["walk_follow"]["value"])),
+                      ("walk", (None, 1.0))):  # fmt: skip
+        cfg = load_config(overrides=[f"beyond.calibration.exploration={mode}"])
+        doc = calibration.write_rates([batch], cfg, "/dev/null")
+        event = calibration.calibrated_config(cfg, doc, "square", "event")["event"]
+        assert event["exploration"] == "walk"
+        assert (event["walk_back"], event["walk_follow"]) == pytest.approx(fed)
+        assert event["see_given_crossing"] == pytest.approx(see)

@@ -31,7 +31,8 @@ from swarmmap.studies import calibration
 pytestmark = [pytest.mark.sensor, pytest.mark.slow]
 
 TOLERANCE = 0.10  # the goal: event vs sensor within 10 %
-LITERAL = ["reading=literal"]  # rule 2 by zone: the mechanism whose primitives are fed
+# rule 2 by zone, and the independent crossings whose forgetting rates the calibration feeds
+LITERAL = ["reading=literal", "beyond.calibration.exploration=independent"]
 N_SENSOR, N_EVENT = 32, 96
 
 
@@ -123,11 +124,12 @@ def test_event_learning_time_agrees_with_the_sensor_within_the_goal(times):
 
 
 @cache
-def _square(tmp: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def _square(tmp: str) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """Learning times with 1 robot, square arena, global communication (figure 6's first point,
     where nothing can jam): the sensor backend (default), the sensor backend with the memory
     ablation (a random neighbour zone, not the least crossed), and the event backend calibrated
-    on the default sensor (2 runs of 400 s), all under the default reading."""
+    on the default sensor (2 runs of 400 s) with independent crossings and with the exploration
+    walk (the calibration's default), all under the default reading."""
     cfg = load_config()
     specs = [
         RunSpec("sensor", "global", "square", 1, duration_s=400.0, seed=43, replica=i)
@@ -136,7 +138,13 @@ def _square(tmp: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     doc = calibration.write_rates(
         [summarise(specs[0], run_batch(specs, cfg))], cfg, f"{tmp}/r.yaml"
     )
-    event_cfg = validate(calibration.calibrated_config(cfg, doc, "square", "event"))
+    walk_cfg = validate(calibration.calibrated_config(cfg, doc, "square", "event"))
+    assert walk_cfg["event"]["exploration"] == "walk"
+    independent = load_config(overrides=["beyond.calibration.exploration=independent"])
+    doc = calibration.write_rates(
+        [summarise(specs[0], run_batch(specs, independent))], independent, f"{tmp}/i.yaml"
+    )
+    event_cfg = validate(calibration.calibrated_config(independent, doc, "square", "event"))
     free = load_config(overrides=["sensor.exploration.memory=false"])
 
     def times(backend, config, seed, n):
@@ -150,6 +158,7 @@ def _square(tmp: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         times("sensor", cfg, 3, 24),
         times("sensor", free, 4, 24),
         times("event", event_cfg, 5, 72),
+        times("event", walk_cfg, 6, 72),
     )
 
 
@@ -167,20 +176,30 @@ def _agree(a: np.ndarray, b: np.ndarray) -> bool:
 def test_the_exploration_memory_is_the_square_arenas_gap(square):
     """The sensor robots' memory-based exploration (2.3) covers the zones more evenly than
     memoryless crossings: without it one robot learns the square arena about twice as slowly,
-    and the calibrated event backend (memoryless crossings) then agrees with it."""
-    sensor, memoryless, event = square
+    and the event backend calibrated with independent crossings agrees with it."""
+    sensor, memoryless, event, _ = square
     assert memoryless.mean() > 1.4 * sensor.mean()
     assert stats.ttest_ind(memoryless, sensor, equal_var=False).pvalue < 0.01
     assert _agree(event, memoryless)
 
 
+def test_the_exploration_walk_closes_most_of_the_square_arenas_gap(square):
+    """The event backend calibrated with the exploration walk (section 2.3's rule: always a
+    least crossed neighbour) is faster than with independent crossings (Welch), and closes more
+    than half of their gap to the sensor backend."""
+    sensor, _, independent, walk = square
+    assert stats.ttest_ind(walk, independent, equal_var=False).pvalue < 0.01
+    assert walk.mean() - sensor.mean() < 0.5 * (independent.mean() - sensor.mean())
+
+
 @pytest.mark.xfail(
     strict=True,
-    reason="the event backend's crossings have no memory (docs/hierarchy.md, 'The gaps left')",
+    reason="the walk is 26 % (2.2 combined SE) slower than the sensor robot here "
+    "(docs/hierarchy.md, 'The gaps left')",
 )
 def test_event_agrees_with_the_sensor_in_the_square_arena(square):
-    sensor, _, event = square
-    assert _agree(event, sensor)
+    sensor, _, _, walk = square
+    assert _agree(walk, sensor)
 
 
 def _walk_shares(memory: bool) -> dict[str, tuple[float, float]]:

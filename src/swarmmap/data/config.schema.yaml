@@ -622,13 +622,15 @@ properties:
               global communication); false: one model step.
           exploration:
             type: string
-            enum: [independent, walk]
-            default: independent
+            enum: [independent, walk, walk_shares]
+            default: walk
             description: >
               How the calibrated event backend crosses zones: independent, its per-zone clocks;
-              walk, the exploration walk (event.exploration) with the measured shares of going
-              back and of entering a least crossed neighbour (event.walk_back,
-              event.walk_follow). docs/hierarchy.md measures both against the sensor backend.
+              walk, the exploration walk (event.exploration) by section 2.3's rule (always a
+              least crossed neighbour), seeing an entered object with the measured P(see |
+              crossing); walk_shares, the walk with the measured one-step shares of going back
+              and of entering a least crossed neighbour (event.walk_back, event.walk_follow).
+              docs/hierarchy.md measures the three against the sensor backend.
           analytic_variants:
             type: array
             items: {type: string, enum: [as_printed, consistent]}

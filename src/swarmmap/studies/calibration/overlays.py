@@ -67,7 +67,9 @@ RATES_COLUMNS = (
 )
 
 
-def _num(x: float | str) -> str:
+def _num(x: float | str | None) -> str:
+    if x is None:
+        return "null"
     return x if isinstance(x, str) else repr(float(x))
 
 
@@ -218,8 +220,9 @@ def _forgetting_overlay(
     ``see_given_crossing``: 1 - (forgetting rate of an occupied zone) / (that of a free one),
     the chance that a crossing of an occupied zone does not forget it. With ``jamming_window``:
     the measured jamming window (global communication). With ``exploration: walk``: the
-    exploration walk (:mod:`swarmmap.events.walk`) with the measured shares, seeing an entered
-    object with the measured P(see | crossing).
+    exploration walk (:mod:`swarmmap.events.walk`) by section 2.3's rule, seeing an entered
+    object with the measured P(see | crossing); ``walk_shares``: the walk with the measured
+    one-step shares instead (docs/hierarchy.md says why the rule is the default).
     """
     cal = config["beyond"]["calibration"]
     extra: dict[str, Any] = {}
@@ -243,17 +246,16 @@ def _forgetting_overlay(
             extra["see_given_crossing"] = max(0.0, 1.0 - occ["value"] / free["value"])
     if cal["jamming_window"] and jam is not None and jam["value"] > 0:
         extra["jamming_window_s"] = float(jam["value"])
-    back, follow = prims.get("walk_back"), prims.get("walk_follow")
     see = prims.get("see_given_crossing")
-    if cal["exploration"] == "walk" and back and follow and see:
+    if cal["exploration"] != "independent" and see:
         # The walk sees on entering an occupied zone: the measured P(see | crossing) of true
         # zones, so that P_s is the walk's outcome, not an input.
-        extra.update(
-            exploration="walk",
-            walk_back=back["value"],
-            walk_follow=follow["value"],
-            see_given_crossing=see["value"],
-        )
+        extra.update(exploration="walk", see_given_crossing=see["value"])
+        back, follow = prims.get("walk_back"), prims.get("walk_follow")
+        if cal["exploration"] == "walk_shares" and back and follow:
+            extra.update(walk_back=back["value"], walk_follow=follow["value"])
+        else:  # section 2.3's rule: always a least crossed neighbour, the schema's default
+            extra.update(walk_back=None, walk_follow=1.0)
     return crossings, extra
 
 
