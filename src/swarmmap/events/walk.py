@@ -17,10 +17,12 @@ continuous clock, each move resolved in the step it falls in). A move
    ``sensor.exploration.memory: false``).
 
 Both shares are what the sensor backend measures of its robots' true-zone changes
-(:mod:`swarmmap.sensor.measure`, ``walk_counts``; docs/hierarchy.md): a robot that turns
-towards its target by a random angle often enters another zone, and it rarely turns back.
-``Walk`` counts the same shares of its own moves, so that a calibration can be checked against
-the walk it feeds.
+(:mod:`swarmmap.sensor.measure`, ``walk_counts``): a robot that turns towards its target by a
+random angle often enters another zone, and it rarely turns back. ``Walk`` counts the same
+shares of its own moves, so that a calibration can be checked against the walk it feeds. The
+calibration's default feeds the rule itself (``walk_follow`` 1, ``walk_back`` null), whose
+sweep matches the sensor robots' (the law of a zone's revisit times, docs/hierarchy.md); the
+one-step shares sweep like a robot without memory.
 
 The start zone is drawn with probability proportional to its area (a robot placed uniformly on
 the floor) and counts as crossed once, as a sensor robot counts the zone it starts in.
