@@ -244,12 +244,13 @@ properties:
           How a robot's zone crossings are drawn. independent: each zone on its own clock, at
           its crossing probability per step (section 3's independent trials; the lazy scheme).
           walk: each robot is in one zone and moves to a neighbouring zone at
-          event.crossings_per_step per step; with probability event.walk_follow the zone it
-          moves to is the neighbour it has crossed least often so far (ties drawn), as the
-          memory-based exploration of section 2.3 aims, else a neighbour drawn uniformly. An
-          entered occupied zone is seen with probability event.see_given_crossing (null: P_s *
+          event.crossings_per_step per step: back to the zone it came from with probability
+          event.walk_back, else (when the neighbours' counts differ) to a least crossed one
+          with probability event.walk_follow, as the memory-based exploration of section 2.3
+          aims, or to one of the others (ties and choices drawn uniformly). An entered
+          occupied zone is seen with probability event.see_given_crossing (null: P_s *
           A / (event.crossings_per_step * S_zone)); rule 2 fires as event.forgetting says.
-          Normal mode only (not --ideal); docs/event-backend.md, "The exploration walk".
+          Not with --ideal or event.plain; docs/event-backend.md, "The exploration walk".
       walk_follow:
         type: ["number", "null"]
         minimum: 0
