@@ -125,6 +125,7 @@ def per_event(args):
     )
     print(f"  per step: {dt / steps * 1e6:.1f} us = {dt / steps / bare:.1f} bare simpy events")
     plain(args, dt)
+    walk(args, dt)
     if args.profile:
         sim = make("big", 15, args.period, args.duration)
         prof = cProfile.Profile(time.process_time)
@@ -153,6 +154,23 @@ def plain(args, lazy_dt):
         f" event {statistics.median(ratios):.2f} (runs: {', '.join(f'{r:.2f}' for r in ratios)});"
         f" run time {statistics.median(dts):.2f} s, {statistics.median(dts) / lazy_dt:.1f}x the"
         " lazy run's"
+    )
+
+
+def walk(args, lazy_dt):
+    """The same run with the exploration walk (``event.exploration: walk``, every move a
+    scheduled simpy event; docs/event-backend.md)."""
+    dts, per = [], []
+    for _ in range(args.repeat):
+        dt, events, out, _ = timed_run(
+            "big", 15, args.period, args.duration, overrides=["event.exploration=walk"]
+        )
+        dts.append(dt)
+        per.append(dt / out.extra["steps"])
+    print(
+        f"  event.exploration=walk (every move scheduled): {events} simpy events; run time"
+        f" {statistics.median(dts):.2f} s, {statistics.median(dts) / lazy_dt:.1f}x the lazy"
+        f" run's; {statistics.median(per) * 1e6:.1f} us per step"
     )
 
 
