@@ -232,3 +232,25 @@ def test_the_walk_shares_measure_the_exploration_memory():
     memory, none = _walk_shares(True), _walk_shares(False)
     assert _z(memory["least"], none["least"]) > 3
     assert _z(none["back"], memory["back"]) > 3
+
+
+def test_the_walks_sighting_rate_is_the_sensors(tmp_path):
+    """Fed the measured crossings per step and P(see | crossing), the exploration walk's
+    sighting rate P_s is an outcome, not an input: it lies within 10 % of the sensor's measured
+    P_s (square arena, 4 robots; 2 sensor runs of 400 s, 4 event runs of 600 s)."""
+    cfg = load_config()
+    specs = [
+        RunSpec("sensor", "global", "square", 4, duration_s=400.0, seed=45, replica=i)
+        for i in range(2)
+    ]
+    doc = calibration.write_rates(
+        [summarise(specs[0], run_batch(specs, cfg))], cfg, f"{tmp_path}/r.yaml"
+    )
+    walk_cfg = validate(calibration.calibrated_config(cfg, doc, "square", "event"))
+    assert walk_cfg["event"]["exploration"] == "walk"
+    events = [
+        RunSpec("event", "global", "square", 4, duration_s=600.0, seed=46, replica=i)
+        for i in range(4)
+    ]
+    p_s = np.mean([r["rates"]["p_s"] for r in run_batch(events, walk_cfg)])
+    assert p_s == pytest.approx(doc["arenas"]["square"]["rates"]["p_s"]["value"], rel=0.10)
