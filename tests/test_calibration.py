@@ -191,6 +191,23 @@ def test_too_large_p_s_falls_back_to_the_ideal_mode(tmp_path):
     assert e["config"]["analytic"]["model"]["rates"]["p_s"] == e["rates"]["p_s"]["value"]
 
 
+def test_the_ideal_fallback_drops_the_exploration_walk(tmp_path):
+    """The ideal mode refuses the walk (its sightings do not come from crossings): a fallback
+    to it leaves the walk out of the event overlay, and the overlay runs."""
+    cfg = load_config()
+    rng = np.random.default_rng(1)
+    res = _fake_sensor_run(rng, "square", "global", 2, 400, true={**TRUE, "p_s": 0.15}, rings=2)
+    res["extra"]["see_counts"] = [80.0, 100.0]
+    doc = write_rates([res], cfg, tmp_path / "r.yaml")
+    e = doc["arenas"]["square"]
+    assert e["event_mode"] == "ideal"
+    event = e["config"]["event"].get("event", {})
+    assert not {"exploration", "walk_back", "walk_follow"} & set(event)
+    spec = RunSpec("event", "global", "square", 2, duration_s=20.0, ideal=True)
+    out = run(spec, validate(calibrated_config(cfg, doc, "square", "event")))
+    assert out["duration_s"] == 20.0
+
+
 def test_rate_never_seen_keeps_the_geometric_value(tmp_path):
     cfg = load_config()
     rng = np.random.default_rng(1)

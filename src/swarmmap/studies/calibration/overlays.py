@@ -67,6 +67,10 @@ RATES_COLUMNS = (
 )
 
 
+#: The exploration walk's event keys, which the ideal mode refuses (events.simulation).
+_WALK_KEYS = ("exploration", "walk_back", "walk_follow")
+
+
 def _num(x: float | str | None) -> str:
     if x is None:
         return "null"
@@ -172,8 +176,12 @@ def _event_overlay(
             return overlay, "normal", note
         tried.append(f"with {what}: {why}")
     overlay = overlay_of(rates, shares, crossings)
+    for key in _WALK_KEYS:  # the ideal mode's sightings do not come from crossings
+        overlay.get("event", {}).pop(key, None)
     if refusal(overlay, shares, ideal=True) is not None:
         overlay = overlay_of(rates, None, None)
+        for key in _WALK_KEYS:
+            overlay.get("event", {}).pop(key, None)
     return (
         overlay,
         "ideal",
