@@ -95,19 +95,17 @@ def _sensor(a, memory: bool) -> tuple[list[list[tuple[int, float]]], dict]:
         for k, (c, n) in out.extra["walk_counts"].items():
             shares[k][0] += c
             shares[k][1] += n
-        shares["crossings"][0] += (
-            out.extra["crossings_per_step"] * out.extra["model_steps_per_robot"] * a.robots
-        )
+        shares["crossings"][0] += out.events["crossing"]  # true-zone crossings
         shares["crossings"][1] += out.extra["model_steps_per_robot"] * a.robots
     return sequences, {k: c / n for k, (c, n) in shares.items()}
 
 
-def _walk(a, n_zones_grid, per_step, follow, back) -> list[list[tuple[int, float]]]:
+def _walk(a, zones, per_step, follow, back) -> list[list[tuple[int, float]]]:
     rng = np.random.default_rng(a.seed)
     sequences = []
     steps = a.seconds / a.step_s
     for _ in range(a.runs * a.robots):
-        walk = Walk(n_zones_grid, 1, per_step, follow, back, rng)
+        walk = Walk(zones, 1, per_step, follow, back, rng)
         seq = [(walk.zone[0], 0.0)]
         while (t := walk.next_time(0)) <= steps:
             seq.append((walk.move(0), t))

@@ -123,6 +123,22 @@ def test_event_learning_time_agrees_with_the_sensor_within_the_goal(times):
 # ---- the square arena's gap, and its cause: the exploration's memory ----------------------
 
 
+def _square_calibration(n: int, seed: int) -> dict:
+    """The calibration's measurement in the square arena, global communication: 2 sensor runs
+    of 400 s with n robots, summarised as the pipeline's calibration reads them."""
+    specs = [
+        RunSpec("sensor", "global", "square", n, duration_s=400.0, seed=seed, replica=i)
+        for i in range(2)
+    ]
+    return summarise(specs[0], run_batch(specs, load_config()))
+
+
+def _square_event(batch: dict, config: dict, path: str) -> tuple[dict, dict]:
+    """rates.yaml of ``batch`` under ``config``, and the event backend's calibrated config."""
+    doc = calibration.write_rates([batch], config, path)
+    return doc, validate(calibration.calibrated_config(config, doc, "square", "event"))
+
+
 @cache
 def _square(tmp: str) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """Learning times with 1 robot, square arena, global communication (figure 6's first point,
@@ -131,20 +147,11 @@ def _square(tmp: str) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     on the default sensor (2 runs of 400 s) with independent crossings and with the exploration
     walk (the calibration's default), all under the default reading."""
     cfg = load_config()
-    specs = [
-        RunSpec("sensor", "global", "square", 1, duration_s=400.0, seed=43, replica=i)
-        for i in range(2)
-    ]
-    doc = calibration.write_rates(
-        [summarise(specs[0], run_batch(specs, cfg))], cfg, f"{tmp}/r.yaml"
-    )
-    walk_cfg = validate(calibration.calibrated_config(cfg, doc, "square", "event"))
+    batch = _square_calibration(1, 43)  # the calibration's switch does not touch the sensor
+    _, walk_cfg = _square_event(batch, cfg, f"{tmp}/r.yaml")
     assert walk_cfg["event"]["exploration"] == "walk"
     independent = load_config(overrides=["beyond.calibration.exploration=independent"])
-    doc = calibration.write_rates(
-        [summarise(specs[0], run_batch(specs, independent))], independent, f"{tmp}/i.yaml"
-    )
-    event_cfg = validate(calibration.calibrated_config(independent, doc, "square", "event"))
+    _, event_cfg = _square_event(batch, independent, f"{tmp}/i.yaml")
     free = load_config(overrides=["sensor.exploration.memory=false"])
 
     def times(backend, config, seed, n):
@@ -238,15 +245,7 @@ def test_the_walks_sighting_rate_is_the_sensors(tmp_path):
     """Fed the measured crossings per step and P(see | crossing), the exploration walk's
     sighting rate P_s is an outcome, not an input: it lies within 10 % of the sensor's measured
     P_s (square arena, 4 robots; 2 sensor runs of 400 s, 4 event runs of 600 s)."""
-    cfg = load_config()
-    specs = [
-        RunSpec("sensor", "global", "square", 4, duration_s=400.0, seed=45, replica=i)
-        for i in range(2)
-    ]
-    doc = calibration.write_rates(
-        [summarise(specs[0], run_batch(specs, cfg))], cfg, f"{tmp_path}/r.yaml"
-    )
-    walk_cfg = validate(calibration.calibrated_config(cfg, doc, "square", "event"))
+    doc, walk_cfg = _square_event(_square_calibration(4, 45), load_config(), f"{tmp_path}/r.yaml")
     assert walk_cfg["event"]["exploration"] == "walk"
     events = [
         RunSpec("event", "global", "square", 4, duration_s=600.0, seed=46, replica=i)

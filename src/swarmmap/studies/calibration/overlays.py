@@ -130,14 +130,14 @@ def _event_overlay(
 
     spec = RunSpec("event", FIGURE_COMM[arena], arena, 1, duration_s=1.0)  # type: ignore[arg-type]
 
-    def overlay_of(p_rates, weights, per_step):
+    def overlay_of(p_rates, weights, per_step, extra=extra_event):
         out: dict[str, Any] = {"model": {"rates": dict(p_rates)}}
         ev: dict[str, Any] = {}
         if weights is not None:
             ev["ring_weights"] = {arena: [float(w) for w in weights]}
         if per_step is not None:
             ev["crossings_per_step"] = float(per_step)
-        ev.update(extra_event or {})
+        ev.update(extra or {})
         if ev:
             out["event"] = ev
         return out
@@ -175,13 +175,11 @@ def _event_overlay(
                 note += " (refused: " + "; ".join(tried) + ")"
             return overlay, "normal", note
         tried.append(f"with {what}: {why}")
-    overlay = overlay_of(rates, shares, crossings)
-    for key in _WALK_KEYS:  # the ideal mode's sightings do not come from crossings
-        overlay.get("event", {}).pop(key, None)
+    # the ideal mode refuses the walk: its sightings do not come from crossings
+    no_walk = {k: v for k, v in (extra_event or {}).items() if k not in _WALK_KEYS}
+    overlay = overlay_of(rates, shares, crossings, no_walk)
     if refusal(overlay, shares, ideal=True) is not None:
-        overlay = overlay_of(rates, None, None)
-        for key in _WALK_KEYS:
-            overlay.get("event", {}).pop(key, None)
+        overlay = overlay_of(rates, None, None, no_walk)
     return (
         overlay,
         "ideal",
@@ -227,10 +225,7 @@ def _forgetting_overlay(
     of an estimated zone, which odometry makes more frequent than true crossings). With
     ``see_given_crossing``: 1 - (forgetting rate of an occupied zone) / (that of a free one),
     the chance that a crossing of an occupied zone does not forget it. With ``jamming_window``:
-    the measured jamming window (global communication). With ``exploration: walk``: the
-    exploration walk (:mod:`swarmmap.events.walk`) by section 2.3's rule, seeing an entered
-    object with the measured P(see | crossing); ``walk_shares``: the walk with the measured
-    one-step shares instead (docs/hierarchy.md says why the rule is the default).
+    the measured jamming window (global communication).
     """
     cal = config["beyond"]["calibration"]
     extra: dict[str, Any] = {}
@@ -254,17 +249,27 @@ def _forgetting_overlay(
             extra["see_given_crossing"] = max(0.0, 1.0 - occ["value"] / free["value"])
     if cal["jamming_window"] and jam is not None and jam["value"] > 0:
         extra["jamming_window_s"] = float(jam["value"])
-    see = prims.get("see_given_crossing")
-    if cal["exploration"] != "independent" and see:
-        # The walk sees on entering an occupied zone: the measured P(see | crossing) of true
-        # zones, so that P_s is the walk's outcome, not an input.
-        extra.update(exploration="walk", see_given_crossing=see["value"])
-        back, follow = prims.get("walk_back"), prims.get("walk_follow")
-        if cal["exploration"] == "walk_shares" and back and follow:
-            extra.update(walk_back=back["value"], walk_follow=follow["value"])
-        else:  # section 2.3's rule: always a least crossed neighbour, the schema's default
-            extra.update(walk_back=None, walk_follow=1.0)
     return crossings, extra
+
+
+def _walk_overlay(
+    config: Mapping[str, Any], prims: Mapping[str, Mapping[str, Any]]
+) -> dict[str, Any]:
+    """The event backend's exploration walk (:mod:`swarmmap.events.walk`), by
+    ``beyond.calibration.exploration``: ``walk``, section 2.3's rule; ``walk_shares``, the
+    measured one-step shares; ``independent``, none (empty). The walk sees an entered object
+    with the measured P(see | crossing) of true zones, so that P_s is its outcome, not an
+    input (docs/hierarchy.md says why the rule is the default)."""
+    mode = config["beyond"]["calibration"]["exploration"]
+    see = prims.get("see_given_crossing")
+    if mode == "independent" or not see:
+        return {}
+    back, follow = prims.get("walk_back"), prims.get("walk_follow")
+    if mode == "walk_shares" and back and follow:
+        shares = {"walk_back": back["value"], "walk_follow": follow["value"]}
+    else:  # section 2.3's rule: always a least crossed neighbour, the schema's default
+        shares = {"walk_back": None, "walk_follow": 1.0}
+    return {"exploration": "walk", "see_given_crossing": see["value"], **shares}
 
 
 def _usable(config: Mapping[str, Any], arena: str) -> np.ndarray:
@@ -302,6 +307,7 @@ def write_rates(
         prims = {k: est.as_dict() for k, est in m["primitives"].items()}
         jam = m.get("jamming_window_s")
         forgetting_crossings, extra_event = _forgetting_overlay(config, arena, prims, jam, shares)
+        extra_event.update(_walk_overlay(config, prims))
         if crossings is not None and forgetting_crossings is not None:
             crossings = forgetting_crossings
         ev_overlay, mode, note = _event_overlay(
