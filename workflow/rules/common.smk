@@ -15,8 +15,7 @@ from swarmmap.pipeline.front import overview_html as make_overview
 from swarmmap.pipeline.paths import FIGURES, layout_for, put_cli_on_path
 from swarmmap.pipeline.provenance import provenance as provenance_record
 from swarmmap.run.backends import NAMES
-from swarmmap.studies import boundaries as study_boundaries
-from swarmmap.studies import optimum as study_optimum
+from swarmmap.studies.event_plan import study_points
 from swarmmap.run.io import write_atomic
 from swarmmap.run.results import quarantine_corrupt, read_result
 from swarmmap.pipeline.tables import analytic_results, figure_jobs
@@ -34,11 +33,9 @@ for _line in _skipped:
 PLANS = sweeps.plan(config, BACKENDS)
 SPLIT = config["pipeline"]["split_replicas"]
 # The studies beyond the paper run their event points as the figures do, one job per point
-# (workflow/rules/beyond.smk reads them back).
-STUDY_POINTS = {
-    "boundaries": study_boundaries.event_points(config),
-    "optimal_team": study_optimum.event_points(config),
-}
+# (workflow/rules/beyond.smk reads them back); computed once per config and code, then read
+# from a file (docs/pipeline.md, the plan's cost).
+STUDY_POINTS = study_points(config, LAYOUT.study_points())
 JOBS = sweeps.run_jobs(
     PLANS, SPLIT, [p for points in STUDY_POINTS.values() for p in points]
 )

@@ -101,6 +101,11 @@ class Layout:
         """The (size, mtime) of the results found sound (``results.quarantine_corrupt``)."""
         return f"{self.root}/.checked.json"
 
+    def study_points(self) -> str:
+        """The studies' event points, kept for the next reading of the workflow
+        (``studies.event_plan``)."""
+        return f"{self.root}/.study_points.json"
+
     def log(self, *parts: str) -> str:
         return f"{self.root}/logs/" + "/".join(parts) + ".log"
 
