@@ -106,3 +106,69 @@ def test_a_walk_run_is_reproducible():
 def test_the_walk_refuses_the_ideal_and_plain_schemes(overrides, ideal):
     with pytest.raises(ConfigError, match=r"event\.exploration"):
         simulation(overrides=overrides, ideal=ideal)
+
+
+def test_the_revisit_law_of_a_walk_without_memory_is_kacs():
+    """A walk without memory is a simple random walk on the zone graph: its stationary law
+    puts a zone of degree d at d / 2|E|, and a zone's mean return time is 2|E| / d moves
+    (Kac). Pooled over every re-entry (each zone's share of the entries is its stationary
+    weight) the mean revisit time is the number of zones, in moves: 16 / per_step steps in
+    the square. Counted from the walk's own clock, and recomputed from its entries."""
+    per_step = 2.0
+    walk = Walk(_square(), 1, per_step, None, None, np.random.default_rng(4))
+    entries = [(walk.zone[0], 0.0)]
+    for _ in range(40000):
+        t = walk.next_time(0)
+        entries.append((walk.move(0), t))
+    last, gaps = {}, []
+    for z, t in entries:
+        if z in last:
+            gaps.append(t - last[z])
+        last[z] = t
+    count, total, squares = walk.revisits
+    assert count == len(gaps)
+    assert total == pytest.approx(sum(gaps)) and squares == pytest.approx(np.sum(np.square(gaps)))
+    mean = total / count
+    # the gaps of one zone are independent (renewal at each entry); pooled, 4 SE of the mean
+    se = np.std(gaps) / np.sqrt(count / 16)
+    assert abs(mean - 16 / per_step) < 4 * se
+
+
+def test_the_rule_sweeps_more_evenly_than_a_walk_without_memory():
+    """Section 2.3's rule revisits a zone at more regular times: the CV of its revisit times is
+    below the memoryless walk's (whose geometric-like law has CV near 1)."""
+
+    def cv(follow: float | None) -> float:
+        walk = Walk(_square(), 2, 2.0, follow, None, np.random.default_rng(6))
+        for _ in range(3000):
+            for r in range(2):
+                walk.next_time(r)
+                walk.move(r)
+        n, s, q = walk.revisits
+        return float(np.sqrt(q / n - (s / n) ** 2) / (s / n))
+
+    rule, memoryless = cv(1.0), cv(None)
+    assert rule < 0.8 < 0.9 < memoryless
+
+
+def test_a_sighting_in_a_wrong_zone_writes_an_incorrect_entry():
+    """With event.wrong_zone 1 every sighting is recorded in a neighbour of the object's zone.
+    With one object no neighbour holds another, so every entry the database gets is incorrect
+    and it never learns; the run reports every sighting as a wrong-zone one."""
+    cfg = load_config(
+        overrides=["event.exploration=walk", "event.crossings_per_step=2.0", "event.wrong_zone=1"]
+    )
+    spec = RunSpec("event", "global", "square", 2, n_objects=1, duration_s=300.0, seed=3)
+    out = run(spec, cfg)
+    made = out["extra"]["sightings"]
+    assert made["wrong_zone"] > 5 and made["right_zone"] == 0
+    assert max(out["series"]["correct"]) == 0 and max(out["series"]["incorrect"]) > 0
+
+
+@pytest.mark.parametrize(
+    ("overrides", "ideal"),
+    [(("event.wrong_zone=0.1",), False), (("event.plain=true", "event.wrong_zone=0.1"), True)],
+)
+def test_wrong_zone_sightings_need_scheduled_crossings(overrides, ideal):
+    with pytest.raises(ConfigError, match=r"event\.wrong_zone"):
+        simulation(overrides=overrides, ideal=ideal)

@@ -128,3 +128,20 @@ def test_the_exploration_walks_shares_are_recovered():
         assert event["exploration"] == "walk"
         assert (event["walk_back"], event["walk_follow"]) == pytest.approx(fed)
         assert event["see_given_crossing"] == pytest.approx(see)
+
+
+def test_the_share_of_sightings_in_a_wrong_zone_is_recovered():
+    """A wrong-zone share fed to the event backend's walk comes back from the calibration's
+    measurement within its interval, and the calibration's walk overlay feeds it back (and
+    drops it with ``beyond.calibration.wrong_zone: false``)."""
+    wrong = 0.2
+    walk = ["event.exploration=walk", "event.crossings_per_step=2.5", f"event.wrong_zone={wrong}"]
+    m, _zr, _sc, batch = _measured("global", "square", 2, walk, duration=600.0)
+    p = {k: v.as_dict() for k, v in m["primitives"].items()}
+    _inside(p["sighting_wrong_zone"], wrong)
+    assert p["sighting_wrong_zone"]["exposure_steps"] > 100  # sightings made
+    for fed, expected in (("true", p["sighting_wrong_zone"]["value"]), ("false", 0.0)):
+        cfg = load_config(overrides=[f"beyond.calibration.wrong_zone={fed}"])
+        doc = calibration.write_rates([batch], cfg, "/dev/null")
+        event = calibration.calibrated_config(cfg, doc, "square", "event")["event"]
+        assert event["wrong_zone"] == pytest.approx(expected)

@@ -271,6 +271,19 @@ properties:
           came from; the other moves choose among the other neighbours. null: the zone it came
           from is an option like any other. Measured by the calibration: the share of the
           sensor robots' zone changes that go back (docs/hierarchy.md).
+      wrong_zone:
+        type: number
+        minimum: 0
+        maximum: 1
+        default: 0
+        description: >
+          Chance that a sighting is recorded in a neighbour of the object's zone (drawn
+          uniformly) instead of its own, as a robot whose position estimate is off records it
+          in its estimated zone (rule 1 writes an incorrect entry, and the object stays
+          unknown to it). 0, the default: every sighting in the right zone (section 3's
+          model). Needs every crossing scheduled (event.exploration walk or event.plain), not
+          --ideal. Measured by the calibration: the sensor robots' share of sightings made in
+          a wrong estimated zone (docs/hierarchy.md).
   sensor:
     type: object
     additionalProperties: false
@@ -632,6 +645,13 @@ properties:
               crossing); walk_shares, the walk with the measured one-step shares of going back
               and of entering a least crossed neighbour (event.walk_back, event.walk_follow).
               docs/hierarchy.md measures the three against the sensor backend.
+          wrong_zone:
+            type: boolean
+            default: true
+            description: >
+              With the exploration walk, also give the event backend the measured share of
+              sightings recorded in a wrong zone (event.wrong_zone, the sensor robots'
+              localisation error); false: every sighting in the right zone.
           analytic_variants:
             type: array
             items: {type: string, enum: [as_printed, consistent]}

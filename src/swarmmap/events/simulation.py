@@ -128,6 +128,14 @@ class Simulation:
             )
         # Every crossing scheduled: the plain scheme, or the walk's moves.
         self.explicit = self.plain or walk
+        self.wrong_zone = float(opts["wrong_zone"])
+        if self.wrong_zone and (self.ideal or not self.explicit):
+            raise ConfigError(
+                "event.wrong_zone",
+                self.wrong_zone,
+                "0 with --ideal or with independent crossings (a wrong-zone entry is forgotten"
+                " by crossing its zone: event.exploration walk or event.plain)",
+            )
         self.local = scenario.comm == "local"
         self.forget_broadcast = not self.local and opts["global_forgetting"] == "broadcast"
         self.spot = opts["forgetting"] == "spot"
@@ -200,6 +208,7 @@ class Simulation:
         self._visit_gap = self._geo("motion", prim.p_db)
         self._u_sense = Uniform(streams.sensing)
         self._ring = rates.ring.tolist()
+        self._neighbours = [[int(z) for z in row if z >= 0] for row in arena.zones.neighbours()]
         self._see = rates.see.tolist()
         self._sight_p = rates.sight.tolist()
 
@@ -221,6 +230,7 @@ class Simulation:
         #: mode): P(see | crossing) as the sensor backend counts it.
         self.see_counts = [0, 0]
         self.n_sighting = 0
+        self.n_wrong_zone = 0  # sightings recorded in a neighbour zone (event.wrong_zone)
         self.n_meeting = 0
         self.n_db = 0
         self.n_relocation = 0
@@ -458,14 +468,23 @@ class Simulation:
             # Ideal: crossings neither see nor forget (spot passes have their own clocks).
             if not self.ideal and self._u_sense() < self._see[z]:  # over the spot
                 if occupied:
-                    self.sight(r, z, step)
+                    self._sight_estimated(r, z, step)
                 else:
                     self._forget_plain(r, z, step)
         elif occupied and not self.ideal and self._u_sense() < self._see[z]:
-            self.sight(r, z, step)
+            self._sight_estimated(r, z, step)
         elif not (occupied and self.ideal):
             self._forget_plain(r, z, step)
         self.see_counts[0] += self.n_sighting - seen
+
+    def _sight_estimated(self, r: int, z: int, step: int) -> None:
+        """Robot r sees the object of zone z and records it where it believes it is: with
+        probability ``event.wrong_zone`` in a neighbour of z, drawn uniformly."""
+        if self.wrong_zone and self._u_sense() < self.wrong_zone:
+            nb = self._neighbours[z]
+            z = nb[min(len(nb) - 1, int(self._u_sense() * len(nb)))]
+            self.n_wrong_zone += 1
+        self.sight(r, z, step)
 
     def _forget_plain(self, r: int, z: int, step: int) -> None:
         """Rule 2 for robot r's entry of zone z, if w > 0 (``event.plain``)."""
@@ -778,6 +797,12 @@ class Simulation:
             },
             "crossings_per_ring": per_ring,
             "walk_counts": None if self.walk is None else self.walk.shares,
+            "revisit_counts": None if self.walk is None else self.walk.revisits,
+            "sightings": {
+                "right_zone": self.n_sighting - self.n_wrong_zone,
+                "wrong_zone": self.n_wrong_zone,
+                "false_ground": 0,
+            },
             "see_counts": self.see_counts if self.explicit and not self.ideal else None,
             "crossing_rate_per_ring": [
                 c / (robot_steps * m) if robot_steps else 0.0

@@ -79,8 +79,13 @@ class Walk:
         self.counts = np.zeros((n_robots, zones.n_zones), dtype=np.int64)
         self.counts[np.arange(n_robots), self.zone] = 1
         self._clock = [0.0] * n_robots
+        self._entered = np.full((n_robots, zones.n_zones), -1.0)
+        self._entered[np.arange(n_robots), self.zone] = 0.0
         #: The shares the sensor backend measures, as (count, exposure) (module docstring).
         self.shares = {"back": [0, 0], "least": [0, 0]}
+        #: The law of a zone's revisit times, as the sensor backend counts it: re-entries, the
+        #: sum of the times since the robot's previous entry of the zone [steps], their squares.
+        self.revisits = [0.0, 0.0, 0.0]
 
     def next_time(self, r: int) -> float:
         """The time of robot r's next move [steps], on its continuous clock."""
@@ -124,6 +129,13 @@ class Walk:
                 if min(counts) < max(counts):
                     self.shares["least"][1] += 1
                     self.shares["least"][0] += int(row[nxt]) <= min(counts)
+        now, last = self._clock[r], self._entered[r, nxt]
+        if last >= 0.0:
+            gap = now - last
+            self.revisits[0] += 1.0
+            self.revisits[1] += gap
+            self.revisits[2] += gap * gap
+        self._entered[r, nxt] = now
         self.counts[r, nxt] += 1
         self.came_from[r] = here
         self.zone[r] = nxt

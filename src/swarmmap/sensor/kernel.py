@@ -21,6 +21,8 @@ State layout (rows are workers):
 - ``pair[i, j]``: workers i and j are in a meeting; ``dbc[i]``: worker i is meeting the
   database; ``onp[i, o]``: worker i's centre is over patch o (true, for the rates).
 - ``cnt[i, z]``: worker i's crossings of zone z (the exploration module's counts).
+- ``entered[i, z]``: the control cycle of worker i's last entry of true zone z (-1: never),
+  for the law of a zone's revisit times (``ST_REVISIT*``: how evenly the robots sweep).
 """
 
 from __future__ import annotations
@@ -153,8 +155,11 @@ NM_UNIF = 2
     ST_MOVES_BACK,  # ... back into that zone
     ST_MOVES_CHOICE,  # ... elsewhere, from a zone whose other neighbours' counts differ
     ST_MOVES_LEAST,  # ... of those, into a neighbour it had crossed least (of the others)
-) = range(33)
-N_STATS = 33
+    ST_REVISITS,  # true-zone entries of a zone the robot had entered before
+    ST_REVISIT_SUM,  # ... the sum of the cycles since that earlier entry
+    ST_REVISIT_SQ,  # ... the sum of their squares
+) = range(36)
+N_STATS = 36
 
 
 @numba.njit(cache=True)
@@ -205,6 +210,8 @@ def cycle(  # the fused kernel takes every array it touches; see the module docs
     stats,
     ring_occ,
     ring_cross,
+    entered,
+    now,
     events,
 ):
     """Advance every worker's sensing and control by one cycle; returns the number of events.
@@ -213,7 +220,8 @@ def cycle(  # the fused kernel takes every array it touches; see the module docs
     step; ``body_out`` (2n + 1, 3) receives vx, vy, omega for the next step (worker rows keep
     their velocity and get their turn rate; control rows get the commanded velocity). The
     noise arrays hold this cycle's draws, shape (n, k). ``scratch`` (n, 9 + n + 4) and
-    ``iscratch`` (n, 9 + n) are work space. ``events`` (capacity, 3) receives the events.
+    ``iscratch`` (n, 9 + n) are work space. ``now`` is this cycle's index (for ``entered``).
+    ``events`` (capacity, 3) receives the events.
     """
     n = fs.shape[0]
     r = pf[PF_RADIUS]
@@ -377,6 +385,12 @@ def cycle(  # the fused kernel takes every array it touches; see the module docs
                     if patch_zone[o] == old_tz:  # a visit of an occupied zone ends
                         stats[ST_OCC_VISITS] += 1.0
                         stats[ST_OCC_VISITS_SEEN] += ist[i, IS_TVISIT]
+            if entered[i, tz] >= 0.0:  # the law of a zone's revisit times
+                gap = now - entered[i, tz]
+                stats[ST_REVISITS] += 1.0
+                stats[ST_REVISIT_SUM] += gap
+                stats[ST_REVISIT_SQ] += gap * gap
+            entered[i, tz] = now
             ist[i, IS_TPREV] = old_tz
             ist[i, IS_TZONE] = tz
             ist[i, IS_TVISIT] = 0
@@ -514,4 +528,5 @@ def new_state(n: int, n_zones: int, n_obj: int) -> dict[str, np.ndarray]:
         "dbc": np.zeros(n, dtype=np.uint8),
         "onp": np.zeros((n, max(n_obj, 1)), dtype=np.uint8),
         "cnt": np.zeros((n, n_zones), dtype=np.int64),
+        "entered": np.full((n, n_zones), -1.0),
     }

@@ -156,6 +156,13 @@ def measurements(
             "back": [float(stats[kernel.ST_MOVES_BACK]), float(stats[kernel.ST_MOVES])],
             "least": [float(stats[kernel.ST_MOVES_LEAST]), float(stats[kernel.ST_MOVES_CHOICE])],
         },
+        # the law of a zone's revisit times (true zones), in model steps: re-entries, the sum of
+        # the gaps since the robot's previous entry of the zone, the sum of their squares
+        "revisit_counts": [
+            float(stats[kernel.ST_REVISITS]),
+            float(stats[kernel.ST_REVISIT_SUM]) * dt_s / step_s,
+            float(stats[kernel.ST_REVISIT_SQ]) * (dt_s / step_s) ** 2,
+        ],
         "forgetting_counts": {
             "free": [float(free_exits), float(n_robots * steps * free_zones)],
             "occupied": [float(occupied_exits), float(n_robots * steps * n_objects)],

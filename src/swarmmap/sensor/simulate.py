@@ -88,13 +88,14 @@ class Simulation:
         n_zones = arena.zones.n_zones
         n_obj = self.objects.n_objects
         s = kernel.new_state(n, n_zones, n_obj)
-        self.fs, self.ist, self.pair, self.dbc, self.onp, self.cnt = (
+        self.fs, self.ist, self.pair, self.dbc, self.onp, self.cnt, self.entered = (
             s["fs"],
             s["ist"],
             s["pair"],
             s["dbc"],
             s["onp"],
             s["cnt"],
+            s["entered"],
         )
         self.fs[:, kernel.FS_EX] = poses[:, 0]
         self.fs[:, kernel.FS_EY] = poses[:, 1]
@@ -202,6 +203,8 @@ class Simulation:
             self.stats,
             self.ring_occ,
             self.ring_cross,
+            self.entered,
+            float(self.cycles),
             self.events_buf,
         )
         if n_ev:

@@ -19,6 +19,15 @@ leaves implicit, and the sensor backend measures each (docs/hierarchy.md):
   zone it came from, and of the others with a choice (neighbours crossed unequally often) the
   share that enter a least crossed neighbour: the exploration walk's ``event.walk_back`` and
   ``event.walk_follow`` (:mod:`swarmmap.events.walk`, which counts them alike);
+- ``sighting_wrong_zone``: of a robot's sightings, the share it recorded in a zone other than
+  the object's, because its position estimate was in another zone (odometry, section 2.1): the
+  event backend's ``event.wrong_zone`` (its default 0: section 3's model locates every
+  sighting exactly);
+- ``revisit_cv``: the coefficient of variation of the time between a robot's entries of one
+  (true) zone, pooled over robots and zones (:func:`pooled_revisit_cv`): how evenly the robots
+  sweep the arena. Independent crossings revisit after a geometric time (CV close to 1), a
+  perfect sweep after exactly one sweep (CV 0); section 2.3's memory is what lowers it. The
+  exploration walk reports the same law of its own moves (``extra.revisit_counts``);
 - ``jamming_window_s``: global communication, how close two broadcasts must be to collide
   (:func:`jamming_window`; the event backend's ``event.jamming_window_s``, one step by default).
 
@@ -33,6 +42,7 @@ Clopper-Pearson interval of the jammed fraction carried through :func:`jamming_w
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping, Sequence
 from typing import Any
 
@@ -44,6 +54,7 @@ __all__ = [
     "jamming_window",
     "mean_usable",
     "pooled_jamming_window",
+    "pooled_revisit_cv",
     "primitive_counts",
     "ring_crossing_rates",
     "robot_steps",
@@ -57,6 +68,7 @@ PROPORTIONS = (
     "p_db_occupancy",
     "walk_back",
     "walk_follow",
+    "sighting_wrong_zone",
 )
 """The primitives measured as events per exposure (pooled like the four rates)."""
 
@@ -105,6 +117,10 @@ def primitive_counts(result: Mapping[str, Any]) -> dict[str, tuple[float, float]
     occ = extra.get("db_occupancy_counts")
     if occ is not None and occ[1] > 0:
         out["p_db_occupancy"] = (float(occ[0]), float(occ[1]))
+    sightings = extra.get("sightings") or {}
+    made = float(sightings.get("right_zone", 0)) + float(sightings.get("wrong_zone", 0))
+    if made > 0:
+        out["sighting_wrong_zone"] = (float(sightings["wrong_zone"]), made)
     walk = extra.get("walk_counts") or {}
     for share, name in (("back", "walk_back"), ("least", "walk_follow")):
         if share in walk and walk[share][1] > 0:
@@ -194,6 +210,54 @@ def pooled_jamming_window(
         "count": jammed,
         "exposure_steps": senders,
         "jammed_fraction": jammed / senders,
+    }
+
+
+def revisit_law(counts: Sequence[float]) -> tuple[float, float]:
+    """(mean [steps], CV) of the revisit times whose (count, sum, sum of squares) are
+    ``counts`` (``extra.revisit_counts``)."""
+    n, total, squares = (float(c) for c in counts)
+    mean = total / n
+    return mean, math.sqrt(max(0.0, squares / n - mean * mean)) / mean
+
+
+def pooled_revisit_cv(
+    runs: Sequence[Mapping[str, Any]], confidence: float
+) -> dict[str, Any] | None:
+    """The CV of the revisit times of ``runs`` (those with ``extra.revisit_counts``), pooled
+    by summing their counts, sums and squares, with the t interval of the per-run CVs as its
+    interval (revisits of one robot are not independent: the runs are); None without a
+    revisit. ``sequences`` lists each run's robots and steps per robot, the exposure a walk
+    must have to be compared with it (:mod:`swarmmap.studies.calibration.sweep`)."""
+    laws, pooled, sequences = [], np.zeros(3), []
+    for r in runs:
+        counts = (r.get("extra") or {}).get("revisit_counts")
+        if not counts or counts[0] < 2:
+            continue
+        laws.append(revisit_law(counts)[1])
+        pooled += np.asarray(counts, dtype=float)
+        n = int(r["spec"]["n_robots"])
+        sequences.append([n, robot_steps(r) / n])
+    if not laws:
+        return None
+    mean, cv = revisit_law(pooled)
+    low = high = None
+    if len(laws) >= 2:
+        half = float(stats.t.ppf(0.5 + confidence / 2, len(laws) - 1)) * float(
+            np.std(laws, ddof=1) / math.sqrt(len(laws))
+        )
+        low, high = float(np.mean(laws)) - half, float(np.mean(laws)) + half
+    return {
+        "value": cv,
+        "ci_low": low,
+        "ci_high": high,
+        "runs_ci_low": low,
+        "runs_ci_high": high,
+        "count": float(pooled[0]),
+        "exposure_steps": float(sum(n * steps for n, steps in sequences)),
+        "mean_steps": mean,
+        "n_runs": len(laws),
+        "sequences": sequences,
     }
 
 

@@ -228,6 +228,7 @@ def measure(
                 if name in prim
             },
             "jamming_window_s": lower.pooled_jamming_window(runs, confidence),
+            "revisit_cv": lower.pooled_revisit_cv(runs, confidence),
             **_ring_shares(runs, confidence),
         }
     return out

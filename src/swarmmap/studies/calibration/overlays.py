@@ -68,7 +68,7 @@ RATES_COLUMNS = (
 
 
 #: The exploration walk's event keys, which the ideal mode refuses (events.simulation).
-_WALK_KEYS = ("exploration", "walk_back", "walk_follow")
+_WALK_KEYS = ("exploration", "walk_back", "walk_follow", "wrong_zone")
 
 
 def _num(x: float | str | None) -> str:
@@ -205,6 +205,7 @@ def _geometric_primitives(
         "p_db_occupancy": geo["p_db"],
         "walk_back": None,
         "walk_follow": None,
+        "sighting_wrong_zone": 0.0,
     }
 
 
@@ -259,7 +260,9 @@ def _walk_overlay(
     ``beyond.calibration.exploration``: ``walk``, section 2.3's rule; ``walk_shares``, the
     measured one-step shares; ``independent``, none (empty). The walk sees an entered object
     with the measured P(see | crossing) of true zones, so that P_s is its outcome, not an
-    input (docs/hierarchy.md says why the rule is the default)."""
+    input (docs/hierarchy.md says why the rule is the default), and, with
+    ``beyond.calibration.wrong_zone``, records a sighting in a wrong zone at the measured share
+    of the sensor robots' (their localisation error)."""
     mode = config["beyond"]["calibration"]["exploration"]
     see = prims.get("see_given_crossing")
     if mode == "independent" or not see:
@@ -269,6 +272,9 @@ def _walk_overlay(
         shares = {"walk_back": back["value"], "walk_follow": follow["value"]}
     else:  # section 2.3's rule: always a least crossed neighbour, the schema's default
         shares = {"walk_back": None, "walk_follow": 1.0}
+    wrong = prims.get("sighting_wrong_zone")
+    if config["beyond"]["calibration"]["wrong_zone"] and wrong:
+        shares["wrong_zone"] = wrong["value"]
     return {"exploration": "walk", "see_given_crossing": see["value"], **shares}
 
 
@@ -358,6 +364,11 @@ def write_rates(
             jam = {**jam, "geometric": geo["step_s"], "measured_over_geometric": None}
             jam["measured_over_geometric"] = jam["value"] / geo["step_s"]
             entry["jamming_window_s"] = jam
+        if m.get("revisit_cv") is not None:
+            # independent crossings at one a step: geometric revisits, CV sqrt(1 - S_zone / A)
+            share = np.asarray(ar.zones.areas_m2) / ar.area_m2
+            geometric = lower.mean_usable(np.sqrt(1.0 - share), _usable(config, arena))
+            entry["revisit_cv"] = {**m["revisit_cv"], "geometric": geometric}
         if per_step is not None and "crossings_per_ring" in m:
             ring, n_rings = ar.zones.ring_index()
             per_ring = np.bincount(ring, minlength=n_rings)
@@ -451,8 +462,9 @@ def rates_rows(calibration: Mapping[str, Any]) -> list[dict[str, Any]]:
 def _primitive_rows(arena: str, entry: Mapping[str, Any]) -> list[dict[str, Any]]:
     """rates.csv rows of the primitives below the four rates (:mod:`.primitives`)."""
     named = [(k, d) for k, d in sorted(entry.get("primitives", {}).items())]
-    if entry.get("jamming_window_s"):
-        named.append(("jamming_window_s", entry["jamming_window_s"]))
+    for name in ("jamming_window_s", "revisit_cv"):
+        if entry.get(name):
+            named.append((name, entry[name]))
     for j, d in enumerate(entry.get("crossing_rate_per_ring", [])):
         named.append((f"crossing_rate_ring{j}", d))
     if entry.get("crossings_per_step"):
