@@ -20,6 +20,7 @@ errors and the relative error, in sample (a measured team size) or held out.
   reading, ``reading=literal``;
 - ``--event-set``: overrides of the event backend on top of the calibrated overlay;
 - ``--drop``: leave a calibrated key out of the event overlay (``see_given_crossing``,
+  ``wrong_zone``, ``spot_miss``,
   ``jamming_window_s``, ``crossings_per_step``, ``ring_weights``): what that primitive buys;
 - ``--primitives-only``: print the measured primitives (rates.yaml's ``primitives``, crossings
   per step, jamming window) beside the event backend's default values, and stop;
@@ -62,13 +63,14 @@ def _print_primitives(a, entry) -> None:
     print("|---|---|---|")
     named = sorted(entry["primitives"].items())
     named.append(("crossings_per_step", {**entry["crossings_per_step"], "geometric": 1.0}))
-    if entry.get("jamming_window_s"):
-        named.append(("jamming_window_s", entry["jamming_window_s"]))
+    for name in ("jamming_window_s", "revisit_cv"):
+        if entry.get(name):
+            named.append((name, entry[name]))
     for name, d in named:
-        print(
-            f"| {name} | {d['value']:.4g} [{d['ci_low']:.4g}, {d['ci_high']:.4g}] | "
-            f"{d['geometric']:.4g} |"
+        lo, hi, geo = (
+            "-" if d[k] is None else f"{d[k]:.4g}" for k in ("ci_low", "ci_high", "geometric")
         )
+        print(f"| {name} | {d['value']:.4g} [{lo}, {hi}] | {geo} |")
 
 
 def main() -> None:
@@ -128,6 +130,8 @@ def main() -> None:
             "exploration",
             "walk_back",
             "walk_follow",
+            "wrong_zone",
+            "spot_miss",
         )
     }
     print(

@@ -127,7 +127,8 @@ def test_the_revisit_law_of_a_walk_without_memory_is_kacs():
         last[z] = t
     count, total, squares = walk.revisits
     assert count == len(gaps)
-    assert total == pytest.approx(sum(gaps)) and squares == pytest.approx(np.sum(np.square(gaps)))
+    assert total == pytest.approx(sum(gaps))
+    assert squares == pytest.approx(np.sum(np.square(gaps)))
     mean = total / count
     # the gaps of one zone are independent (renewal at each entry); pooled, 4 SE of the mean
     se = np.std(gaps) / np.sqrt(count / 16)
@@ -161,14 +162,22 @@ def test_a_sighting_in_a_wrong_zone_writes_an_incorrect_entry():
     spec = RunSpec("event", "global", "square", 2, n_objects=1, duration_s=300.0, seed=3)
     out = run(spec, cfg)
     made = out["extra"]["sightings"]
-    assert made["wrong_zone"] > 5 and made["right_zone"] == 0
-    assert max(out["series"]["correct"]) == 0 and max(out["series"]["incorrect"]) > 0
+    assert made["wrong_zone"] > 5
+    assert made["right_zone"] == 0
+    assert max(out["series"]["correct"]) == 0
+    assert max(out["series"]["incorrect"]) > 0
 
 
 @pytest.mark.parametrize(
-    ("overrides", "ideal"),
-    [(("event.wrong_zone=0.1",), False), (("event.plain=true", "event.wrong_zone=0.1"), True)],
-)
-def test_wrong_zone_sightings_need_scheduled_crossings(overrides, ideal):
-    with pytest.raises(ConfigError, match=r"event\.wrong_zone"):
+    ("overrides", "ideal", "key"),
+    [
+        (("event.wrong_zone=0.1",), False, "wrong_zone"),
+        (("event.plain=true", "event.wrong_zone=0.1"), True, "wrong_zone"),
+        (("event.forgetting=spot", "event.spot_miss=0.1"), False, "spot_miss"),
+        (("event.forgetting=zone", "event.exploration=walk", "event.spot_miss=0.1"), False,
+         "spot_miss"),
+    ],
+)  # fmt: skip
+def test_the_position_errors_effects_need_scheduled_crossings(overrides, ideal, key):
+    with pytest.raises(ConfigError, match=rf"event\.{key}"):
         simulation(overrides=overrides, ideal=ideal)

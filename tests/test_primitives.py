@@ -130,18 +130,33 @@ def test_the_exploration_walks_shares_are_recovered():
         assert event["see_given_crossing"] == pytest.approx(see)
 
 
-def test_the_share_of_sightings_in_a_wrong_zone_is_recovered():
-    """A wrong-zone share fed to the event backend's walk comes back from the calibration's
-    measurement within its interval, and the calibration's walk overlay feeds it back (and
-    drops it with ``beyond.calibration.wrong_zone: false``)."""
-    wrong = 0.2
-    walk = ["event.exploration=walk", "event.crossings_per_step=2.5", f"event.wrong_zone={wrong}"]
+def test_the_position_errors_effects_are_recovered():
+    """A wrong-zone share and a spot miss fed to the event backend's walk (spot forgetting)
+    come back from the calibration's measurement within their intervals, and the calibration's
+    walk overlay feeds them back (and drops both with ``beyond.calibration.localisation:
+    false``)."""
+    wrong, miss = 0.2, 0.3
+    walk = [
+        "event.forgetting=spot",
+        "event.exploration=walk",
+        "event.crossings_per_step=2.5",
+        "event.see_given_crossing=0.5",
+        f"event.wrong_zone={wrong}",
+        f"event.spot_miss={miss}",
+    ]
     m, _zr, _sc, batch = _measured("global", "square", 2, walk, duration=600.0)
     p = {k: v.as_dict() for k, v in m["primitives"].items()}
     _inside(p["sighting_wrong_zone"], wrong)
+    _inside(p["spot_miss"], miss)
     assert p["sighting_wrong_zone"]["exposure_steps"] > 100  # sightings made
-    for fed, expected in (("true", p["sighting_wrong_zone"]["value"]), ("false", 0.0)):
-        cfg = load_config(overrides=[f"beyond.calibration.wrong_zone={fed}"])
+    assert p["spot_miss"]["exposure_steps"] > 100  # unseen visits of occupied zones
+    measured = {"wrong_zone": "sighting_wrong_zone", "spot_miss": "spot_miss"}
+    for fed in ("true", "false"):
+        cfg = load_config(
+            overrides=["event.forgetting=spot", f"beyond.calibration.localisation={fed}"]
+        )
         doc = calibration.write_rates([batch], cfg, "/dev/null")
         event = calibration.calibrated_config(cfg, doc, "square", "event")["event"]
-        assert event["wrong_zone"] == pytest.approx(expected)
+        for key, name in measured.items():
+            expected = p[name]["value"] if fed == "true" else 0.0
+            assert event[key] == pytest.approx(expected)

@@ -284,6 +284,19 @@ properties:
           model). Needs every crossing scheduled (event.exploration walk or event.plain), not
           --ideal. Measured by the calibration: the sensor robots' share of sightings made in
           a wrong estimated zone (docs/hierarchy.md).
+      spot_miss:
+        type: number
+        minimum: 0
+        maximum: 1
+        default: 0
+        description: >
+          With event.forgetting spot: chance that a visit of an occupied zone that does not see
+          its object forgets it (rule 2), as a robot whose position estimate passes over the
+          spot while the robot misses the patch. 0, the default: only free zones are forgotten
+          (section 3's model). Needs every crossing scheduled (event.exploration walk or
+          event.plain), not --ideal. Measured by the calibration: the sensor robots' rule-2
+          triggers of occupied zones per visit that did not see the object
+          (docs/hierarchy.md).
   sensor:
     type: object
     additionalProperties: false
@@ -645,13 +658,15 @@ properties:
               crossing); walk_shares, the walk with the measured one-step shares of going back
               and of entering a least crossed neighbour (event.walk_back, event.walk_follow).
               docs/hierarchy.md measures the three against the sensor backend.
-          wrong_zone:
+          localisation:
             type: boolean
             default: true
             description: >
-              With the exploration walk, also give the event backend the measured share of
-              sightings recorded in a wrong zone (event.wrong_zone, the sensor robots'
-              localisation error); false: every sighting in the right zone.
+              With the exploration walk, also give the event backend the two measured effects
+              of the sensor robots' position error: the share of sightings recorded in a wrong
+              zone (event.wrong_zone) and, with spot forgetting, the share of a zone's unseen
+              visits that forget its object (event.spot_miss); false: neither (a robot that
+              always knows its zone).
           analytic_variants:
             type: array
             items: {type: string, enum: [as_printed, consistent]}

@@ -128,17 +128,24 @@ class Simulation:
             )
         # Every crossing scheduled: the plain scheme, or the walk's moves.
         self.explicit = self.plain or walk
+        self.spot = opts["forgetting"] == "spot"
+        # A robot's position error (docs/hierarchy.md): its zone's crossings decide both.
         self.wrong_zone = float(opts["wrong_zone"])
-        if self.wrong_zone and (self.ideal or not self.explicit):
-            raise ConfigError(
-                "event.wrong_zone",
-                self.wrong_zone,
-                "0 with --ideal or with independent crossings (a wrong-zone entry is forgotten"
-                " by crossing its zone: event.exploration walk or event.plain)",
-            )
+        self.spot_miss = float(opts["spot_miss"])
+        for key, value, allowed in (
+            ("wrong_zone", self.wrong_zone, True),
+            ("spot_miss", self.spot_miss, self.spot),
+        ):
+            if value and (self.ideal or not self.explicit or not allowed):
+                raise ConfigError(
+                    f"event.{key}",
+                    value,
+                    "0 with --ideal, with independent crossings (it acts on a zone's crossings:"
+                    " event.exploration walk or event.plain)"
+                    + ("" if key == "wrong_zone" else " or with event.forgetting zone"),
+                )
         self.local = scenario.comm == "local"
         self.forget_broadcast = not self.local and opts["global_forgetting"] == "broadcast"
-        self.spot = opts["forgetting"] == "spot"
         prim = scenario.primitives
         self.step_s = prim.step_s
         self.n_robots = n = scenario.n_robots
@@ -229,6 +236,9 @@ class Simulation:
         #: Scheduled crossings of occupied zones that saw the object, and all of them (normal
         #: mode): P(see | crossing) as the sensor backend counts it.
         self.see_counts = [0, 0]
+        #: Visits of occupied zones without a sighting that forgot the zone, and all of them
+        #: (spot forgetting, every crossing scheduled): event.spot_miss as the sensor counts it.
+        self.spot_miss_counts = [0, 0]
         self.n_sighting = 0
         self.n_wrong_zone = 0  # sightings recorded in a neighbour zone (event.wrong_zone)
         self.n_meeting = 0
@@ -470,6 +480,11 @@ class Simulation:
                 if occupied:
                     self._sight_estimated(r, z, step)
                 else:
+                    self._forget_plain(r, z, step)
+            elif occupied and not self.ideal:  # the estimate over the spot, the robot not
+                self.spot_miss_counts[1] += 1
+                if self.spot_miss and self._u_sense() < self.spot_miss:
+                    self.spot_miss_counts[0] += 1
                     self._forget_plain(r, z, step)
         elif occupied and not self.ideal and self._u_sense() < self._see[z]:
             self._sight_estimated(r, z, step)
@@ -804,6 +819,9 @@ class Simulation:
                 "false_ground": 0,
             },
             "see_counts": self.see_counts if self.explicit and not self.ideal else None,
+            "spot_miss_counts": self.spot_miss_counts
+            if self.explicit and self.spot and not self.ideal
+            else None,
             "crossing_rate_per_ring": [
                 c / (robot_steps * m) if robot_steps else 0.0
                 for c, m in zip(per_ring, zones_per_ring, strict=True)

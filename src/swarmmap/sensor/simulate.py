@@ -331,6 +331,9 @@ class Simulation:
         extra["all_known_once_s"] = self.all_known_once_s
         extra["database_present"] = self.database_present
         extra["positioning"] = self.params.positioning
+        if self.params.forgetting == "spot":  # rule 2 of occupied zones per unseen visit
+            seen, visits = extra["see_counts"]
+            extra["spot_miss_counts"] = [float(self.occupied_exits), visits - seen]
         return Outcome(
             trace=self.trace,
             duration_s=duration_s,

@@ -23,6 +23,10 @@ leaves implicit, and the sensor backend measures each (docs/hierarchy.md):
   the object's, because its position estimate was in another zone (odometry, section 2.1): the
   event backend's ``event.wrong_zone`` (its default 0: section 3's model locates every
   sighting exactly);
+- ``spot_miss``: with spot forgetting, of the visits (true zones) of an occupied zone that did
+  not see its object, the share in which rule 2 fired for it: the robot's estimated position
+  passed over the spot while the robot missed the patch (the event backend's
+  ``event.spot_miss``; its default 0: an occupied zone is never forgotten);
 - ``revisit_cv``: the coefficient of variation of the time between a robot's entries of one
   (true) zone, pooled over robots and zones (:func:`pooled_revisit_cv`): how evenly the robots
   sweep the arena. Independent crossings revisit after a geometric time (CV close to 1), a
@@ -69,6 +73,7 @@ PROPORTIONS = (
     "walk_back",
     "walk_follow",
     "sighting_wrong_zone",
+    "spot_miss",
 )
 """The primitives measured as events per exposure (pooled like the four rates)."""
 
@@ -121,6 +126,9 @@ def primitive_counts(result: Mapping[str, Any]) -> dict[str, tuple[float, float]
     made = float(sightings.get("right_zone", 0)) + float(sightings.get("wrong_zone", 0))
     if made > 0:
         out["sighting_wrong_zone"] = (float(sightings["wrong_zone"]), made)
+    miss = extra.get("spot_miss_counts")
+    if miss is not None and miss[1] > 0:
+        out["spot_miss"] = (float(miss[0]), float(miss[1]))
     walk = extra.get("walk_counts") or {}
     for share, name in (("back", "walk_back"), ("least", "walk_follow")):
         if share in walk and walk[share][1] > 0:

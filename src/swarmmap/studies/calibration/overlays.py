@@ -68,7 +68,7 @@ RATES_COLUMNS = (
 
 
 #: The exploration walk's event keys, which the ideal mode refuses (events.simulation).
-_WALK_KEYS = ("exploration", "walk_back", "walk_follow", "wrong_zone")
+_WALK_KEYS = ("exploration", "walk_back", "walk_follow", "wrong_zone", "spot_miss")
 
 
 def _num(x: float | str | None) -> str:
@@ -206,6 +206,7 @@ def _geometric_primitives(
         "walk_back": None,
         "walk_follow": None,
         "sighting_wrong_zone": 0.0,
+        "spot_miss": 0.0,
     }
 
 
@@ -260,9 +261,10 @@ def _walk_overlay(
     ``beyond.calibration.exploration``: ``walk``, section 2.3's rule; ``walk_shares``, the
     measured one-step shares; ``independent``, none (empty). The walk sees an entered object
     with the measured P(see | crossing) of true zones, so that P_s is its outcome, not an
-    input (docs/hierarchy.md says why the rule is the default), and, with
-    ``beyond.calibration.wrong_zone``, records a sighting in a wrong zone at the measured share
-    of the sensor robots' (their localisation error)."""
+    input (docs/hierarchy.md says why the rule is the default). With
+    ``beyond.calibration.localisation`` it also has the sensor robots' position error, as
+    measured: sightings recorded in a wrong zone and, with spot forgetting, unseen visits of an
+    occupied zone that forget it."""
     mode = config["beyond"]["calibration"]["exploration"]
     see = prims.get("see_given_crossing")
     if mode == "independent" or not see:
@@ -272,9 +274,10 @@ def _walk_overlay(
         shares = {"walk_back": back["value"], "walk_follow": follow["value"]}
     else:  # section 2.3's rule: always a least crossed neighbour, the schema's default
         shares = {"walk_back": None, "walk_follow": 1.0}
-    wrong = prims.get("sighting_wrong_zone")
-    if config["beyond"]["calibration"]["wrong_zone"] and wrong:
-        shares["wrong_zone"] = wrong["value"]
+    if config["beyond"]["calibration"]["localisation"]:
+        for key, name in (("wrong_zone", "sighting_wrong_zone"), ("spot_miss", "spot_miss")):
+            if prims.get(name):
+                shares[key] = prims[name]["value"]
     return {"exploration": "walk", "see_given_crossing": see["value"], **shares}
 
 
