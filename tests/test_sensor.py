@@ -169,6 +169,22 @@ def test_exploration_without_memory_turns_at_random_neighbours():
     assert free.extra["ring_visit_frequency"][-1] < 0.8
 
 
+def test_workers_without_contact_pass_through_each_other():
+    """The contact ablation (``sensor.robot_contact: false``): eight workers crowded in the
+    small arena overlap and never meet by IR, where with contact (the default) they keep apart
+    within the physics' slop and meet; walls still stop them."""
+    crowd = {}
+    for contact in ("true", "false"):
+        sim = _sim("small", n=8, seed=2, overrides=[f"sensor.robot_contact={contact}"])
+        crowd[contact] = _run_for(sim, 120.0)
+    touching, ghosts = crowd["true"].extra["motion"], crowd["false"].extra["motion"]
+    assert touching["max_robot_overlap_m"] < 0.01
+    assert ghosts["max_robot_overlap_m"] > 0.03  # two 5.5 cm robots half through each other
+    assert crowd["true"].rates["p_r"] > 0
+    assert crowd["false"].rates["p_r"] == 0
+    assert ghosts["max_wall_overrun_m"] < 0.01
+
+
 def test_exploration_turns_towards_the_chosen_zone():
     """Each exploration turn starts towards the least crossed neighbour (sign of the turn)."""
     sim = _sim("small", n=1, seed=8)

@@ -359,6 +359,15 @@ properties:
         maximum: 1
         default: 0.1
         description: "Wheel slip: each wheel's actual speed is its commanded speed times (1 + slip_noise * N(0, 1)), drawn every cycle; the wheel counters see the commanded speed."
+      robot_contact:
+        type: boolean
+        x-ablation: true
+        description: >
+          An ablation of the workers' contact with one another, present (true) by default:
+          false lets them pass through each other, unseen by each other's IR sensors (no
+          avoidance of one another, no IR meetings; walls, the database and the radio as
+          before). docs/hierarchy.md uses it to show what a team gains from its robots
+          spreading out.
       ir_range_m:
         type: number
         exclusiveMinimum: 0

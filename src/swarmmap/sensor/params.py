@@ -62,6 +62,7 @@ class SensorParams:
     exploration: bool
     exploration_turn: Literal["side", "aim"]
     exploration_memory: bool
+    robot_contact: bool
     turn_speed: float
     global_forgetting: Literal["none", "broadcast"]
     forgetting: Literal["zone", "spot"]
@@ -137,6 +138,7 @@ def params_for(scenario: Scenario) -> SensorParams:
         exploration_turn=o["exploration"]["turn"],
         # an ablation key with no schema default, so that every run's spec stays as it was
         exploration_memory=bool(o["exploration"].get("memory", True)),
+        robot_contact=bool(o.get("robot_contact", True)),  # an ablation key, likewise
         turn_speed=float(o["exploration"]["turn_speed"]),
         global_forgetting=o["global_forgetting"],
         forgetting=o["forgetting"],
@@ -188,7 +190,8 @@ PI_EXPLORE = 6  # 0 off, 1 side, 2 aim
 PI_DB_RESET = 7  # 1: odometry reset on meeting the database
 PI_FORGET_SPOT = 8  # 1: rule 2 on a pass over a zone's empty spot (sensor.forgetting: spot)
 PI_MEMORY = 9  # 1: turn towards the least crossed neighbour; 0: a random one (an ablation)
-N_PI = 10
+PI_CONTACT = 10  # 1: workers collide and see each other; 0: they do not (an ablation)
+N_PI = 11
 
 _WALL_RESET = {"none": 0, "full": 1, "radial": 2}
 
@@ -236,4 +239,5 @@ def pack(
     pi[PI_DB_RESET] = int(p.database_reset)
     pi[PI_FORGET_SPOT] = int(p.forgetting == "spot")
     pi[PI_MEMORY] = int(p.exploration_memory)
+    pi[PI_CONTACT] = int(p.robot_contact)
     return pf, pi

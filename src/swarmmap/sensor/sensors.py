@@ -26,6 +26,7 @@ from swarmmap.sensor.params import (
     PF_MEETING_IR,
     PF_RADIUS,
     PF_WALL,
+    PI_CONTACT,
     PI_DB,
     PI_SQUARE,
 )
@@ -129,6 +130,7 @@ def ir_readings(x, y, th, angles, pf, pi, d2, noise, ir, hit, seen):
     square = pi[PI_SQUARE]
     wall = pf[PF_WALL]
     db = pi[PI_DB]
+    others = n if pi[PI_CONTACT] else 0  # the ablation: workers unseen by each other
     near2 = (2.0 * r + rng) ** 2
     n_ir = angles.shape[0]
     for i in range(n):
@@ -149,7 +151,7 @@ def ir_readings(x, y, th, angles, pf, pi, d2, noise, ir, hit, seen):
                     if tdb < t:
                         t = tdb
                         what = HIT_DB
-                for j in range(n):
+                for j in range(others):
                     if j == i or d2[i, j] >= near2:
                         continue
                     tj = ray_circle(x[j] - x[i], y[j] - y[i], ux, uy, r)

@@ -147,7 +147,7 @@ class World:
             body.position = (float(x), float(y))
             body.angle = float(heading)
             shape = pymunk.Circle(body, r)
-            shape.filter = pymunk.ShapeFilter(group=i + 1, categories=CAT_ROBOT)
+            shape.filter = pymunk.ShapeFilter(group=self._group(i), categories=CAT_ROBOT)
             shape.friction = 0.0
             shape.elasticity = 0.0
             control = pymunk.Body(body_type=pymunk.Body.KINEMATIC)
@@ -169,6 +169,12 @@ class World:
         self.body_out: NDArray[np.float64] = np.zeros((2 * self.n + 1, 3))
         self._out.set_float_buf(self.body_out)
         self._h = params.control_dt_s / params.substeps
+
+    def _group(self, i: int) -> int:
+        """Worker i's collision group: its own (shapes of one group never collide, and a ray
+        of worker i ignores its group), or one for every worker when they do not touch or see
+        each other (``sensor.robot_contact: false``)."""
+        return i + 1 if self.params.robot_contact else 1
 
     def _add_walls(self, arena: Arena, segments: int) -> list[pymunk.Segment]:
         rs = _WALL_THICKNESS_M
@@ -233,7 +239,7 @@ class World:
         start = body.position
         end = start + pymunk.Vec2d(math.cos(angle), math.sin(angle)) * reach
         mask = CAT_WALL if walls_only else CAT_WALL | CAT_ROBOT | CAT_DB
-        query = pymunk.ShapeFilter(group=i + 1, mask=mask)
+        query = pymunk.ShapeFilter(group=self._group(i), mask=mask)
         hit = self.space.segment_query_first(start, end, 0.0, query)
         if hit is None:
             return 0.0, HIT_NONE
