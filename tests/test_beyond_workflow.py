@@ -89,10 +89,10 @@ def test_calibration_runs_only_for_figures_that_draw_the_sensor(tmp_path):
     assert "calibration skipped" not in proc.stderr
 
 
-def _job_inputs(text: str, rule: str) -> list[str]:
-    """The input files of each job of ``rule`` in a dry run's listing."""
+def _job_inputs(text: str, rule: str, field: str = "input") -> list[str]:
+    """The input files (or ``field``'s) of each job of ``rule`` in a dry run's listing."""
     blocks = re.findall(rf"^rule {rule}:\n((?:    .*\n)+)", text, flags=re.M)
-    return [re.search(r"input: (.*)", b).group(1) for b in blocks]
+    return [re.search(rf"{field}: (.*)", b).group(1) for b in blocks]
 
 
 @pytest.mark.skipif(not HAS_PYMUNK, reason="the calibration needs the sensor backend")
@@ -113,13 +113,20 @@ def test_the_calibrated_rows_stay_in_their_own_tables(tmp_path):
 
 def test_the_studies_event_points_are_jobs_of_their_own(tmp_path):
     """boundaries' coarse grid (1 team size x 2 periods) and the optimum's team sizes run as
-    simulate_event jobs, each writing its own result under runs/event/<study>/."""
+    jobs of rule simulate_study (which a cluster profile groups), each writing its own result
+    under runs/event/<study>/; the figures' event runs stay jobs of simulate_event."""
     proc = _dry_run(tmp_path, "[analytic, event]")
     boundaries = set(re.findall(r"runs/event/boundaries/\S+\.json", proc.stdout))
     optimum = set(re.findall(r"runs/event/optimum/\S+\.json", proc.stdout))
     assert len(boundaries) == 2
     assert optimum
     assert all("global-" in p for p in optimum)
+    studies = _job_inputs(proc.stdout, "simulate_study", "output")
+    figures = _job_inputs(proc.stdout, "simulate_event", "output")
+    assert sorted(studies) == sorted(f"results/tiny/{p}" for p in boundaries | optimum)
+    assert figures
+    assert not any(re.search(r"runs/event/(boundaries|optimum)/", p) for p in figures)
+    assert _counts(proc.stdout)["simulate_study"] == len(studies)
 
 
 def test_without_the_sensor_backend_calibration_is_skipped_in_one_line(tmp_path):

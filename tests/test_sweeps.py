@@ -13,6 +13,7 @@ from swarmmap.config import load_config
 from swarmmap.pipeline import sweeps
 from swarmmap.pipeline.paths import FIGURES, Layout, _main
 from swarmmap.run import backends
+from swarmmap.studies.event_plan import VARIANTS, compute_points
 
 ROOT = Path(__file__).resolve().parents[1]
 ALL = ["analytic", "event", "sensor"]
@@ -190,3 +191,22 @@ def test_analytic_command_lines_parse_back_to_the_point(paper, smoke):
                 assert args.seed == (a.seed if a.series else 0)
                 assert (args.reading, tuple(args.overrides)) == (a.reading, a.overrides)
                 assert args.json
+
+
+def test_the_study_and_figure_key_patterns_split_the_event_jobs(paper, smoke):
+    """key_pattern(VARIANTS) takes the studies' event jobs (rule simulate_study) and, with
+    ``others``, every other (rule simulate_event): each key matches exactly one."""
+    study = re.compile(sweeps.key_pattern(VARIANTS))
+    figure = re.compile(sweeps.key_pattern(VARIANTS, others=True))
+    for cfg in (paper, smoke):
+        points = [p for pts in compute_points(cfg).values() for p in pts]
+        assert points
+        assert {p.variant for p in points} <= set(VARIANTS)
+        jobs = sweeps.run_jobs(sweeps.plan(cfg, ALL), [], points)["event"]
+        studies = {j.key for p in points for j in sweeps.jobs_of(p, [])}
+        for key in jobs:
+            assert bool(study.fullmatch(key)) == (key in studies), key
+            assert bool(figure.fullmatch(key)) == (key not in studies), key
+    assert study.fullmatch("optimum/global-square/n004-static-untillearned-r10")
+    assert not figure.fullmatch("boundaries/local-big/n015-P6000-d60000-r3")
+    assert figure.fullmatch("default/local-big/n015-P6000-d60000-r3")

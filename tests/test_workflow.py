@@ -236,7 +236,8 @@ def test_a_config_reading_reaches_every_job(tmp_path):
     runs = [line for line in out.splitlines() if "swarmmap run" in line and "/runs/" in line]
     runs = [line for line in runs if "/calibration/" not in line]
     counts = _job_counts(out)
-    assert len(runs) == counts["simulate_event"] + counts.get("simulate_sensor", 0)
+    simulated = ("simulate_event", "simulate_study", "simulate_sensor")
+    assert len(runs) == sum(counts.get(rule, 0) for rule in simulated)
     assert all("--reading spot" in line for line in runs)
     proc = _snakemake(work, "-n", "--config", "reading=nope", check=False)
     assert proc.returncode != 0

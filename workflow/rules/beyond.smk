@@ -146,7 +146,7 @@ rule hierarchy:
         "../scripts/beyond.py"
 
 
-# The studies' event runs are jobs of rule simulate_event (runs/event/boundaries/...,
+# The studies' event runs are jobs of rule simulate_study (runs/event/boundaries/...,
 # runs/event/optimum/...): their tables read them back, each checked against its spec.
 rule boundaries_table:
     input:

@@ -15,6 +15,7 @@ from swarmmap.pipeline.front import overview_html as make_overview
 from swarmmap.pipeline.paths import FIGURES, layout_for, put_cli_on_path
 from swarmmap.pipeline.provenance import provenance as provenance_record
 from swarmmap.run.backends import NAMES
+from swarmmap.studies.event_plan import VARIANTS as STUDY_VARIANTS
 from swarmmap.studies.event_plan import study_points
 from swarmmap.run.io import write_atomic
 from swarmmap.run.results import quarantine_corrupt, read_result
@@ -66,6 +67,13 @@ wildcard_constraints:
     figure="|".join(FIGURES),
     backend="|".join(NAMES),
     key=sweeps.KEY_PATTERN,
+
+
+# The studies' event runs (runs/event/boundaries/..., runs/event/optimum/...) are jobs of a rule
+# of their own, simulate_study, that a cluster profile can group; the figures' event runs, some
+# minutes long, stay jobs of simulate_event (workflow/rules/runs.smk).
+STUDY_KEY = sweeps.key_pattern(STUDY_VARIANTS)
+FIGURE_KEY = sweeps.key_pattern(STUDY_VARIANTS, others=True)
 
 
 def get_run_args(backend):

@@ -22,12 +22,20 @@ rule simulate_event:
         LAYOUT.log("runs", "event", "{key}"),
     benchmark:
         LAYOUT.benchmark("runs", "event", "{key}")
+    wildcard_constraints:
+        key=FIGURE_KEY,
     conda:
         "../envs/swarmmap.yaml"
     params:
         args=get_run_args("event"),
     shell:
         "swarmmap {params.args:q} --config {input.config:q} --out {output:q} > {log:q} 2>&1"
+
+
+# The studies' event points: the same job, in a rule of their own (common.smk, STUDY_KEY).
+use rule simulate_event as simulate_study with:
+    wildcard_constraints:
+        key=STUDY_KEY,
 
 
 rule simulate_sensor:

@@ -29,6 +29,7 @@ __all__ = [
     "SimPoint",
     "available_backends",
     "jobs_of",
+    "key_pattern",
     "plan",
     "run_config",
     "run_jobs",
@@ -37,10 +38,11 @@ __all__ = [
 # What a run job's path key looks like (SimPoint.key + RunJob.key): the Snakefile's wildcard
 # constraint, so that no other file under runs/ can match the simulate rules. No braces: Snakemake
 # would read a regex quantifier {3,} as a wildcard.
-KEY_PATTERN = (
-    r"[a-z_]+/[a-z]+-[a-z]+/n[0-9][0-9][0-9]+-[A-Za-z0-9._-]+?"
+_KEY_TAIL = (  # after the variant
+    r"[a-z]+-[a-z]+/n[0-9][0-9][0-9]+-[A-Za-z0-9._-]+?"
     r"(-r[0-9]+|/replica[0-9][0-9][0-9][0-9]+)"
 )
+KEY_PATTERN = r"[a-z_]+/" + _KEY_TAIL
 Kind = Literal["learning_time", "means", "series"]
 
 
@@ -549,6 +551,16 @@ def run_jobs(
         for job in jobs_of(point, split):
             jobs[point.backend].setdefault(job.key, job)
     return jobs
+
+
+def key_pattern(variants: Iterable[str], *, others: bool = False) -> str:
+    """:data:`KEY_PATTERN` narrowed to the keys of the points of ``variants`` (a key's first
+    part), or with ``others`` to those of every other variant: two rules that write one
+    backend's runs with these as their wildcard constraints share no key."""
+    names = "|".join(sorted(variants))
+    if others:
+        return f"(?!(?:{names})/)" + KEY_PATTERN
+    return f"(?:{names})/" + _KEY_TAIL
 
 
 def jobs_of(point: SimPoint, split_replicas: Iterable[str]) -> list[RunJob]:

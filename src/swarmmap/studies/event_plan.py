@@ -30,10 +30,13 @@ from typing import Any
 from swarmmap.pipeline.sweeps import SimPoint
 from swarmmap.run.io import write_atomic
 
-__all__ = ["SECTIONS", "STUDIES", "compute_points", "plan_key", "study_points"]
+__all__ = ["SECTIONS", "STUDIES", "VARIANTS", "compute_points", "plan_key", "study_points"]
 
 # The studies whose event points the pipeline runs, in the order their tables list them.
 STUDIES = ("boundaries", "optimal_team")
+# The variant of their points (SimPoint.variant, the first part of a run's path key): the
+# pipeline runs them in a rule of their own, which a cluster profile groups.
+VARIANTS = ("boundaries", "optimum")
 # The config sections the points are made from (a test reads every key the studies look up).
 SECTIONS = (
     ("seed",),
