@@ -208,6 +208,23 @@ def test_the_ideal_fallback_drops_the_exploration_walk(tmp_path):
     assert out["duration_s"] == 20.0
 
 
+def test_the_overlay_search_meets_the_walks_refusals_before_any_run(tmp_path):
+    """The event backend checks its exploration scheme where it checks its rates
+    (events.zones.check_exploration): the overlay search sees the walk refused under
+    event.plain, as a run would, and picks an overlay that runs."""
+    cfg = load_config(overrides=["event.plain=true"])
+    rng = np.random.default_rng(1)
+    res = _fake_sensor_run(rng, "square", "global", 2, 400, rings=2)
+    res["extra"]["see_counts"] = [80.0, 100.0]
+    doc = write_rates([res], cfg, tmp_path / "r.yaml")
+    e = doc["arenas"]["square"]
+    assert "event.exploration" in e["event_note"]
+    ideal = e["event_mode"] == "ideal"
+    spec = RunSpec("event", "global", "square", 2, duration_s=20.0, ideal=ideal)
+    out = run(spec, validate(calibrated_config(cfg, doc, "square", "event")))
+    assert out["duration_s"] == 20.0
+
+
 def test_rate_never_seen_keeps_the_geometric_value(tmp_path):
     cfg = load_config()
     rng = np.random.default_rng(1)

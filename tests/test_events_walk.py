@@ -12,10 +12,11 @@ import numpy as np
 import pytest
 from scipy import stats
 
-from _events_helpers import simulation
+from _events_helpers import scenario, simulation, spec
 from swarmmap.config import load_config
 from swarmmap.errors import ConfigError
 from swarmmap.events.walk import Walk
+from swarmmap.events.zones import zone_rates
 from swarmmap.run.experiment import RunSpec, run
 from swarmmap.world.geometry import arena_from_config
 
@@ -99,13 +100,22 @@ def test_a_walk_run_is_reproducible():
     assert first["extra"]["walk_counts"]["back"][1] > 0
 
 
+def _refused(overrides, ideal, key):
+    """The simulation refuses ``key``, and its rates alone already do (zone_rates: what the
+    calibration's overlay search checks before any run), with the same line."""
+    with pytest.raises(ConfigError, match=rf"event\.{key}") as by_rates:
+        zone_rates(scenario(spec(ideal=ideal), overrides))
+    with pytest.raises(ConfigError, match=rf"event\.{key}") as by_simulation:
+        simulation(overrides=overrides, ideal=ideal)
+    assert str(by_rates.value) == str(by_simulation.value)
+
+
 @pytest.mark.parametrize(
     ("overrides", "ideal"),
     [(("event.exploration=walk",), True), (("event.exploration=walk", "event.plain=true"), False)],
 )
 def test_the_walk_refuses_the_ideal_and_plain_schemes(overrides, ideal):
-    with pytest.raises(ConfigError, match=r"event\.exploration"):
-        simulation(overrides=overrides, ideal=ideal)
+    _refused(overrides, ideal, "exploration")
 
 
 def test_the_revisit_law_of_a_walk_without_memory_is_kacs():
@@ -179,5 +189,4 @@ def test_a_sighting_in_a_wrong_zone_writes_an_incorrect_entry():
     ],
 )  # fmt: skip
 def test_the_position_errors_effects_need_scheduled_crossings(overrides, ideal, key):
-    with pytest.raises(ConfigError, match=rf"event\.{key}"):
-        simulation(overrides=overrides, ideal=ideal)
+    _refused(overrides, ideal, key)

@@ -40,7 +40,6 @@ from collections.abc import Callable, Iterator
 import numpy as np
 from simpy.core import StopSimulation
 
-from swarmmap.errors import ConfigError
 from swarmmap.events import kernels
 from swarmmap.events.clock import Clock, Timer, at, stop_after_current
 from swarmmap.events.walk import Walk
@@ -118,32 +117,13 @@ class Simulation:
         self.rates = rates = zone_rates(scenario, weights)
         self.plain = bool(opts["plain"])
         self.ideal = bool(scenario.ideal)
-        walk = opts["exploration"] == "walk"
-        if walk and (self.ideal or self.plain):
-            raise ConfigError(
-                "event.exploration",
-                "walk",
-                "independent with --ideal (its sightings do not come from crossings) or with"
-                " event.plain (its own scheduled crossings)",
-            )
+        walk = opts["exploration"] == "walk"  # (zone_rates refused what the mode cannot run)
         # Every crossing scheduled: the plain scheme, or the walk's moves.
         self.explicit = self.plain or walk
         self.spot = opts["forgetting"] == "spot"
         # A robot's position error (docs/hierarchy.md): its zone's crossings decide both.
         self.wrong_zone = float(opts["wrong_zone"])
         self.spot_miss = float(opts["spot_miss"])
-        for key, value, allowed in (
-            ("wrong_zone", self.wrong_zone, True),
-            ("spot_miss", self.spot_miss, self.spot),
-        ):
-            if value and (self.ideal or not self.explicit or not allowed):
-                raise ConfigError(
-                    f"event.{key}",
-                    value,
-                    "0 with --ideal, with independent crossings (it acts on a zone's crossings:"
-                    " event.exploration walk or event.plain)"
-                    + ("" if key == "wrong_zone" else " or with event.forgetting zone"),
-                )
         self.local = scenario.comm == "local"
         self.forget_broadcast = not self.local and opts["global_forgetting"] == "broadcast"
         prim = scenario.primitives

@@ -30,7 +30,7 @@ from swarmmap.errors import ConfigError
 from swarmmap.run.scenario import Scenario
 from swarmmap.world.geometry import ZoneGrid
 
-__all__ = ["ZoneRates", "event_options", "zone_rates"]
+__all__ = ["ZoneRates", "check_exploration", "event_options", "zone_rates"]
 
 
 @cache
@@ -102,15 +102,56 @@ def _crossing(zones: ZoneGrid, area_m2: float, weights: Sequence[float] | None, 
     return ring, n_rings, cross, cross / area_share
 
 
+def check_exploration(scenario: Scenario) -> None:
+    """Refuse an exploration scheme the scenario's mode cannot run.
+
+    The exploration walk (``event.exploration: walk``, :mod:`swarmmap.events.walk`) schedules
+    every move: the ideal mode's sightings do not come from crossings (section 3), and
+    ``event.plain`` schedules its own crossings. A robot's position error
+    (``event.wrong_zone``, ``event.spot_miss``) acts on a zone's crossings: it needs them
+    scheduled (the walk or ``event.plain``), not the ideal mode, and ``spot_miss`` needs
+    ``event.forgetting: spot``. :func:`zone_rates` calls it, so that whoever checks a
+    scenario's rates (the calibration's overlays, before any run) meets every refusal the
+    simulation would.
+
+    Raises
+    ------
+    ConfigError
+        Naming the first key refused, its value and what is allowed.
+    """
+    opts = event_options(scenario.options)
+    walk = opts["exploration"] == "walk"
+    if walk and (scenario.ideal or opts["plain"]):
+        raise ConfigError(
+            "event.exploration",
+            "walk",
+            "independent with --ideal (its sightings do not come from crossings) or with"
+            " event.plain (its own scheduled crossings)",
+        )
+    explicit = bool(opts["plain"]) or walk
+    for key, allowed in (("wrong_zone", True), ("spot_miss", opts["forgetting"] == "spot")):
+        value = float(opts[key])
+        if value and (scenario.ideal or not explicit or not allowed):
+            raise ConfigError(
+                f"event.{key}",
+                value,
+                "0 with --ideal, with independent crossings (it acts on a zone's crossings:"
+                " event.exploration walk or event.plain)"
+                + ("" if key == "wrong_zone" else " or with event.forgetting zone"),
+            )
+
+
 def zone_rates(scenario: Scenario, ring_weights: Sequence[float] | None = None) -> ZoneRates:
     """The per-zone probabilities of a scenario (module docstring).
 
     Raises
     ------
     ConfigError
-        If ring_weights has the wrong length, or (normal mode) P_s is so large that a crossing
+        If the scenario's exploration scheme is refused (:func:`check_exploration`),
+        ring_weights has the wrong length, or (normal mode) P_s is so large that a crossing
         would see an object with probability above 1 in some usable zone.
     """
+    check_exploration(scenario)
     arena = scenario.arena
     zones = arena.zones
     field = f"event.ring_weights.{arena.name}"

@@ -67,7 +67,7 @@ RATES_COLUMNS = (
 )
 
 
-#: The exploration walk's event keys, which the ideal mode refuses (events.simulation).
+#: The exploration walk's event keys, which the ideal mode refuses (events.zones.check_exploration).
 _WALK_KEYS = ("exploration", "walk_back", "walk_follow", "wrong_zone", "spot_miss")
 
 
