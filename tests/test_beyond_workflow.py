@@ -3,17 +3,16 @@
 from __future__ import annotations
 
 import importlib.util
-import os
 import re
 import subprocess
-import sys
 from pathlib import Path
 
 import pytest
 
+from _workflow_helpers import snakemake, workdir
+
 pytestmark = [pytest.mark.workflow, pytest.mark.slow]
 
-ROOT = Path(__file__).resolve().parents[1]
 HAS_PYMUNK = importlib.util.find_spec("pymunk") is not None
 
 CONFIG = """
@@ -35,26 +34,8 @@ beyond:
 
 
 def _dry_run(tmp_path: Path, backends: str) -> subprocess.CompletedProcess:
-    (tmp_path / "config").mkdir()
-    (tmp_path / "config" / "config.yaml").write_text((ROOT / "config" / "config.yaml").read_text())
-    (tmp_path / "config" / "tiny.yaml").write_text(CONFIG.format(backends=backends))
-    cmd = [
-        sys.executable,
-        "-m",
-        "snakemake",
-        "--snakefile",
-        str(ROOT / "Snakefile"),
-        "--directory",
-        str(tmp_path),
-        "-n",
-        "--configfile",
-        str(tmp_path / "config" / "tiny.yaml"),
-    ]
-    proc = subprocess.run(
-        cmd, capture_output=True, text=True, cwd=tmp_path, env=dict(os.environ), timeout=120
-    )
-    assert proc.returncode == 0, proc.stderr[-3000:]
-    return proc
+    workdir(tmp_path, "tiny", CONFIG.format(backends=backends))
+    return snakemake(tmp_path, "tiny", "-n", timeout=120)
 
 
 def _counts(text: str) -> dict[str, int]:

@@ -12,18 +12,17 @@ table is newer than it.
 from __future__ import annotations
 
 import json
-import os
 import subprocess
-import sys
 from pathlib import Path
 
 import pytest
+
+from _workflow_helpers import assert_regenerated, snakemake, workdir
 
 pytest.importorskip("pymunk")
 
 pytestmark = [pytest.mark.workflow, pytest.mark.sensor]
 
-ROOT = Path(__file__).resolve().parents[1]
 CONFIG = """\
 profile: calcheck
 seed: 5
@@ -42,34 +41,11 @@ TABLES = [f"{CAL}/tables/fig6.csv", f"{CAL}/tables/fig6_runs.csv"]
 
 
 def _snakemake(work: Path, *args: str) -> subprocess.CompletedProcess:
-    cmd = [
-        sys.executable,
-        "-m",
-        "snakemake",
-        "--snakefile",
-        str(ROOT / "Snakefile"),
-        "--directory",
-        str(work),
-        *TABLES,
-        "--cores",
-        "2",
-        *args,
-        "--configfile",
-        str(work / "config" / "calcheck.yaml"),
-    ]
-    proc = subprocess.run(
-        cmd, capture_output=True, text=True, cwd=work, env=dict(os.environ), timeout=300
-    )
-    assert proc.returncode == 0, proc.stderr[-3000:]
-    return proc
+    return snakemake(work, "calcheck", *TABLES, "--cores", "2", *args)
 
 
 def test_a_corrupt_calibrated_result_is_moved_aside_and_regenerated(tmp_path):
-    (tmp_path / "config").mkdir()
-    (tmp_path / "config" / "config.yaml").write_bytes(
-        (ROOT / "config" / "config.yaml").read_bytes()
-    )
-    (tmp_path / "config" / "calcheck.yaml").write_text(CONFIG)
+    workdir(tmp_path, "calcheck", CONFIG)
     _snakemake(tmp_path)
     tables = {t: (tmp_path / t).read_bytes() for t in TABLES}
     runs = sorted((tmp_path / CAL / "runs" / "event" / "fig6").rglob("*.json"))
@@ -86,13 +62,7 @@ def test_a_corrupt_calibrated_result_is_moved_aside_and_regenerated(tmp_path):
     assert not list((tmp_path / CAL).rglob("*.corrupt"))
 
     again = _snakemake(tmp_path)
-    named = [line for line in again.stderr.splitlines() if "corrupt result" in line]
-    assert len(named) == 2, again.stderr[-3000:]
-    for path in runs:
-        rel = str(path.relative_to(tmp_path))
-        assert any(line.startswith(f"swarmmap: {rel}: corrupt result (") for line in named)
-        assert path.read_bytes() == originals[path]  # regenerated, byte for byte
-        assert Path(f"{path}.corrupt").exists()  # the bad copy kept for a look
+    named = assert_regenerated(tmp_path, again.stderr, originals)
     assert "spec.ideal is" in " ".join(named)
     assert "not JSON" in " ".join(named)
     assert {t: (tmp_path / t).read_bytes() for t in TABLES} == tables

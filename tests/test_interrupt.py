@@ -29,6 +29,7 @@ from pathlib import Path
 
 import pytest
 
+from _workflow_helpers import assert_regenerated
 from swarmmap.pipeline.tables import analytic_results, read_table
 from swarmmap.run.experiment import rerun_command
 from swarmmap.run.results import read_result
@@ -225,13 +226,7 @@ def test_corrupt_results_are_named_moved_aside_and_regenerated(baseline, tmp_pat
     analytic.write_bytes(originals[analytic][:-100])
     again = snakemake(folder)
     assert again.returncode == 0, again.stderr[-3000:]
-    named = [line for line in again.stderr.splitlines() if "corrupt result" in line]
-    assert len(named) == 3, again.stderr[-3000:]
-    for path in originals:
-        rel = str(path.relative_to(folder))
-        assert any(line.startswith(f"swarmmap: {rel}: corrupt result (") for line in named)
-        assert path.read_bytes() == originals[path]  # regenerated, byte for byte
-        assert Path(f"{path}.corrupt").exists()  # the bad copy kept for a look
+    named = assert_regenerated(folder, again.stderr, originals)
     assert "not JSON" in " ".join(named)
     assert "mean_correct" in " ".join(named)
     assert tables_of(folder) == want

@@ -6,22 +6,19 @@ from __future__ import annotations
 
 import csv
 import importlib.util
-import os
 import re
-import shutil
 import subprocess
-import sys
 import textwrap
 from pathlib import Path
 
 import pytest
 
+from _workflow_helpers import ROOT, snakemake, workdir
 from swarmmap.pipeline.claims import CLAIMS
 from swarmmap.pipeline.tables import RUNS_COLUMNS, TABLE_COLUMNS
 
 pytestmark = [pytest.mark.workflow, pytest.mark.slow]
 
-ROOT = Path(__file__).resolve().parents[1]
 HAS_PYMUNK = importlib.util.find_spec("pymunk") is not None
 
 TINY = """
@@ -51,30 +48,11 @@ beyond:                       # beyond the paper: tiny grids (workflow/rules/bey
 
 
 def _workdir(tmp: Path, text: str = TINY) -> Path:
-    (tmp / "config").mkdir(parents=True)
-    shutil.copy(ROOT / "config" / "config.yaml", tmp / "config" / "config.yaml")
-    (tmp / "config" / "tiny.yaml").write_text(textwrap.dedent(text))
-    return tmp
+    return workdir(tmp, "tiny", textwrap.dedent(text))
 
 
 def _snakemake(work: Path, *args: str, check: bool = True) -> subprocess.CompletedProcess:
-    cmd = [
-        sys.executable,
-        "-m",
-        "snakemake",
-        "--snakefile",
-        str(ROOT / "Snakefile"),
-        "--directory",
-        str(work),
-        *args,
-        "--configfile",
-        str(work / "config" / "tiny.yaml"),
-    ]
-    env = {**os.environ, "PATH": os.environ.get("PATH", "")}
-    proc = subprocess.run(cmd, capture_output=True, text=True, env=env, cwd=work, timeout=300)
-    if check and proc.returncode != 0:
-        raise AssertionError(f"snakemake failed ({proc.returncode}):\n{proc.stderr[-4000:]}")
-    return proc
+    return snakemake(work, "tiny", *args, check=check)
 
 
 def _job_counts(dry_run_output: str) -> dict[str, int]:
