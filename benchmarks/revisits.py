@@ -10,7 +10,10 @@ without the exploration's memory, and of the event backend's exploration walk fe
 measured shares (docs/hierarchy.md, "Event vs sensor: the exploration's memory").
 
     .venv/bin/python benchmarks/revisits.py [--arena square] [--robots 1] [--runs 4]
-        [--seconds 400] [--seed 1]
+        [--seconds 400] [--seed 1] [--follow F ...]
+
+``--follow`` adds a row for the walk at each ``event.walk_follow`` F (no going back), at the
+sensor's measured crossings per step: the follow whose CV is the sensor's, found by hand.
 
 Printed per row: entries, the mean revisit time in model steps, its CV, the share of
 revisits within one step, and the time until the robot had entered every zone (mean over
@@ -120,6 +123,7 @@ def main() -> None:
     ap.add_argument("--runs", type=int, default=4)
     ap.add_argument("--seconds", type=float, default=400.0)
     ap.add_argument("--seed", type=int, default=1)
+    ap.add_argument("--follow", type=float, nargs="*", default=[])
     a = ap.parse_args()
     cfg = load_config()
     sc = scenario_for(RunSpec("sensor", COMM[a.arena], a.arena, a.robots, duration_s=1.0), cfg)
@@ -158,10 +162,13 @@ def main() -> None:
             revisit_law(_walk(a, zones, s["crossings"], s["least"], s["back"]), zones.n_zones),
         )
     s = measured[True]
-    row(
-        "event walk, always the least crossed",
-        revisit_law(_walk(a, zones, s["crossings"], 1.0, None), zones.n_zones),
-    )
+    for follow in [1.0, *a.follow]:
+        row(
+            "event walk, always the least crossed"
+            if follow == 1.0
+            else f"event walk, the least crossed with probability {follow:g}",
+            revisit_law(_walk(a, zones, s["crossings"], follow, None), zones.n_zones),
+        )
     p = s["crossings"] / zones.n_zones
     print(
         f"\nIndependent crossings at the same rate, {p:.3f} per zone and step: revisit time"

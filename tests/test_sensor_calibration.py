@@ -201,8 +201,8 @@ def test_the_exploration_walk_closes_most_of_the_square_arenas_gap(square):
 
 @pytest.mark.xfail(
     strict=True,
-    reason="the walk is 26 % (2.2 combined SE) slower than the sensor robot here "
-    "(docs/hierarchy.md, 'The gaps left')",
+    reason="the walk (with the measured position error) is 34 % (2.9 combined SE) slower than "
+    "the sensor robot at these seeds; 4 % at the 32 sensor runs of docs/hierarchy.md",
 )
 def test_event_agrees_with_the_sensor_in_the_square_arena(square):
     sensor, _, _, walk = square
