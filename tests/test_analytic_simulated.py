@@ -98,6 +98,28 @@ def test_the_variant_is_wired_through_model_result_and_refused_by_learning_time(
         learning_time(pr, "local", 2, 4, "simulated")
 
 
+def test_the_position_error_lowers_the_sightings_and_forgets_occupied_zones():
+    """event.wrong_zone q and event.spot_miss m (spot forgetting) enter the occupied zones'
+    rates as s (1 - q) and f = cross (1 - see) m; fewer sightings make the local learning
+    slower. (A spot miss need not: through the bar for H the variant's response to much
+    forgetting is not the event backend's, docs/model.md, section 11.)"""
+    spot = load_config(overrides=["event.forgetting=spot"])
+    base, _ = _process("local", "small", 3, config=spot)
+    s0, f0 = base.occupied_rates()
+    assert np.all(f0 == 0.0)
+    error = load_config(overrides=["event.forgetting=spot", "event.wrong_zone=0.1",
+                                   "event.spot_miss=0.2"])  # fmt: skip
+    proc, _ = _process("local", "small", 3, config=error)
+    s, f = proc.occupied_rates()
+    np.testing.assert_allclose(s, 0.9 * s0)
+    np.testing.assert_allclose(f, base.cross * (1.0 - base.see) * 0.2)
+    times = [
+        sim.simulated_learning_time(sim.Process(**{**base.__dict__, "wrong_zone": q})).mean_s
+        for q in (0.0, 0.1, 0.3)
+    ]
+    assert times[0] < times[1] < times[2]
+
+
 @pytest.mark.parametrize(
     ("n_robots", "duration_s"), [(2, 400), pytest.param(5, 800, marks=pytest.mark.slow)]
 )

@@ -8,16 +8,18 @@ deciding what is known, and a jamming window (``event.jamming_window_s``). This 
 the learning time and the dynamic means of that process from the keys the event backend reads
 (``model.rates.*`` through the primitives, ``event.ring_weights``,
 ``event.crossings_per_step``, ``event.forgetting``, ``event.global_forgetting``,
-``event.jamming_window_s``); docs/model.md, section 11, has the derivation and the measured
-error of each approximation.
+``event.jamming_window_s``, ``event.wrong_zone``, ``event.spot_miss``); docs/model.md,
+section 11, has the derivation and the measured error of each approximation.
 
 One zone z, per step of the paper's unit:
 
 * a robot crosses z with probability ``cross[z]`` and then, over an object, passes over its
   patch with ``see[z]`` (the event backend's :func:`~swarmmap.events.zones.zone_rates`): a
   sighting s = cross see, and, under ``zone`` forgetting, a crossing without detection
-  f = cross (1 - see); under ``spot``, f = 0 over an object and the spot-pass rate
-  ``sight[z]`` over an empty zone;
+  f = cross (1 - see); under ``spot``, f = cross (1 - see) ``spot_miss`` over an object (the
+  position error's unseen visits that forget it; 0 by default) and the spot-pass rate
+  ``sight[z]`` over an empty zone; a share ``wrong_zone`` of the sightings is recorded in
+  another zone, so s = cross see (1 - ``wrong_zone``);
 * **local**: a robot's entry since its last database meeting is N (nothing newer than its
   copy), S (a sighting, w = 99) or F (a crossing without detection, w = 1). A sighting is one
   event however many robots heard it (rule 3 takes only a newer tau), delivered at the first
@@ -36,7 +38,8 @@ One zone z, per step of the paper's unit:
 Approximations (measured in docs/model.md): robots independent given the database's weight,
 their copies taken at its current weight; at most one delivery per zone and sub-step; weights
 on a grid of 1 (split linearly); zones independent; the bar theta for H; the known indicator
-lumped into a two-state chain; robot-robot exchanges left out.
+lumped into a two-state chain; robot-robot exchanges left out; the incorrect entries that
+wrong-zone sightings write elsewhere left out (they only move H).
 """
 
 from __future__ import annotations
@@ -101,7 +104,8 @@ class Process:
     """The simulated process of one point: per-zone rates and the switches that matter.
 
     ``cross``, ``see``, ``sight`` are per usable zone (the event backend's zone_rates);
-    ``omega`` is :func:`collision_fraction`.
+    ``omega`` is :func:`collision_fraction`; ``wrong_zone`` and ``spot_miss`` are a robot's
+    position error (``event.wrong_zone``, ``event.spot_miss``: docs/model.md, section 11).
     """
 
     comm: str
@@ -117,11 +121,17 @@ class Process:
     forgetting: str
     global_forgetting: str
     omega: float
+    wrong_zone: float = 0.0
+    spot_miss: float = 0.0
 
     def occupied_rates(self) -> tuple[FloatArray, FloatArray]:
-        """(s, f) per usable zone holding an object: sighting, crossing without detection."""
-        f = self.cross * (1.0 - self.see) if self.forgetting == "zone" else 0.0 * self.cross
-        return self.sight, f
+        """(s, f) per usable zone holding an object: a sighting recorded in the zone (a share
+        ``wrong_zone`` of them goes to a neighbour), and rule 2 there: a crossing without
+        detection (zone forgetting), or an unseen visit that forgets with ``spot_miss``
+        (spot)."""
+        unseen = self.cross * (1.0 - self.see)
+        f = unseen if self.forgetting == "zone" else unseen * self.spot_miss
+        return self.sight * (1.0 - self.wrong_zone), f
 
     def empty_rate(self) -> FloatArray:
         """Rule 2's rate on an empty zone: its crossings (zone) or spot passes (spot)."""
@@ -221,6 +231,8 @@ def process_from_config(
         forgetting=forgetting,
         global_forgetting=global_forgetting,
         omega=collision_fraction(options.get("jamming_window_s"), primitives.step_s),
+        wrong_zone=float(options.get("wrong_zone", 0.0)),
+        spot_miss=float(options.get("spot_miss", 0.0)),
     )
 
 
