@@ -24,6 +24,9 @@ errors and the relative error, in sample (a measured team size) or held out.
   ``jamming_window_s``, ``crossings_per_step``, ``ring_weights``): what that primitive buys;
 - ``--primitives-only``: print the measured primitives (rates.yaml's ``primitives``, crossings
   per step, jamming window) beside the event backend's default values, and stop;
+- ``--whole-steps``: also the sensor's learning times counted in whole model steps (each
+  rounded up to the end of the step it falls in, as the event backend and the model count
+  theirs), and the event backend against them;
 - ``--ideal``: the event runs in the ideal mode (perfect learning, no false forgetting: the
   analytic model's assumptions), for the analytic-vs-event gap.
 
@@ -88,6 +91,7 @@ def main() -> None:
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--jobs", type=int, default=1)
     ap.add_argument("--ideal", action="store_true")
+    ap.add_argument("--whole-steps", action="store_true")
     ap.add_argument("--primitives-only", action="store_true")
     ap.add_argument("--variant", default="consistent")
     a = ap.parse_args()
@@ -142,11 +146,13 @@ def main() -> None:
     )
     print(f"# event overlay: {entry['event_note']}")
     ana_cfg = validate(calibration.calibrated_config(base, doc, a.arena, "analytic"))
+    whole = " sensor in whole steps [s] | event vs it |" if a.whole_steps else ""
     print(
         "| robots | split | sensor mean +- SE [s] | event mean +- SE [s] | event vs sensor "
-        "| analytic [s] | analytic vs event |"
+        f"| analytic [s] | analytic vs event |{whole}"
     )
-    print("|---|---|---|---|---|---|---|")
+    print("|---|---|---|---|---|---|---|" + "---|---|" * a.whole_steps)
+    step = entry["step_s"]
     for n in a.robots:
         s, s_cap = _times(
             [
@@ -169,12 +175,18 @@ def main() -> None:
         # the simulated variant reads the event backend's overlay, as the pipeline feeds it
         m_cfg = cfg if a.variant == "simulated" else ana_cfg
         m = model_result(m_cfg, comm, a.arena, n, variant=a.variant)["mean_time_s"]
-        print(
+        row = (
             f"| {n} | {split} | {s.mean():.1f} +- {s.std(ddof=1) / np.sqrt(s.size):.1f} | "
             f"{e.mean():.1f} +- {e.std(ddof=1) / np.sqrt(e.size):.1f} | "
-            f"{e.mean() / s.mean() - 1:+.0%}{note} | {m:.1f} | {m / e.mean() - 1:+.0%} |",
-            flush=True,
+            f"{e.mean() / s.mean() - 1:+.0%}{note} | {m:.1f} | {m / e.mean() - 1:+.0%} |"
         )
+        if a.whole_steps:
+            w = np.ceil(s / step - 1e-9) * step
+            row += (
+                f" {w.mean():.1f} +- {w.std(ddof=1) / np.sqrt(w.size):.1f} | "
+                f"{e.mean() / w.mean() - 1:+.0%} |"
+            )
+        print(row, flush=True)
 
 
 if __name__ == "__main__":

@@ -84,6 +84,20 @@ def test_points_pairs_splits_and_errors():
     assert z["within_tolerance"]
 
 
+def test_the_sensors_learning_time_is_read_in_whole_steps():
+    """Where the sensor's table has its learning times in whole model steps, they are its
+    reference (the event backend's and the model's clock); its own row is not used."""
+    rows = [
+        _row("fig6", "sensor", "default", 1, 8.8, std=3.0, runs=9),
+        _row("fig6", "sensor", "default", 1, 10.3, agreement.STEPS_METRIC, std=3.2, runs=9),
+        _row("fig6", "event", "calibrated", 1, 12.0, std=4.0, runs=16),
+    ]
+    (p,) = [p for p in agreement.agreement_points(rows, {}) if p["pair"] == "event_vs_sensor"]
+    assert p["metric"] == "learning_time_s"
+    assert p["reference"] == pytest.approx(10.3)
+    assert p["combined_se"] == pytest.approx(math.hypot(3.2 / 3, 4.0 / 4))
+
+
 def test_summary_medians_and_goals():
     pts = agreement.agreement_points(_tables(), {"small": [1]})
     summary = {(s["figure"], s["pair"], s["split"]): s for s in agreement.agreement_summary(pts)}

@@ -133,10 +133,12 @@ def _square_calibration(n: int, seed: int) -> dict:
     return summarise(specs[0], run_batch(specs, load_config()))
 
 
-def _square_event(batch: dict, config: dict, path: str) -> tuple[dict, dict]:
-    """rates.yaml of ``batch`` under ``config``, and the event backend's calibrated config."""
-    doc = calibration.write_rates([batch], config, path)
-    return doc, validate(calibration.calibrated_config(config, doc, "square", "event"))
+def _calibrated_event(
+    batches: list[dict], config: dict, path: str, arena: str = "square"
+) -> tuple[dict, dict]:
+    """rates.yaml of ``batches`` under ``config``, and the event backend's calibrated config."""
+    doc = calibration.write_rates(batches, config, path)
+    return doc, validate(calibration.calibrated_config(config, doc, arena, "event"))
 
 
 @cache
@@ -148,10 +150,10 @@ def _square(tmp: str) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     walk (the calibration's default), all under the default reading."""
     cfg = load_config()
     batch = _square_calibration(1, 43)  # the calibration's switch does not touch the sensor
-    _, walk_cfg = _square_event(batch, cfg, f"{tmp}/r.yaml")
+    _, walk_cfg = _calibrated_event([batch], cfg, f"{tmp}/r.yaml")
     assert walk_cfg["event"]["exploration"] == "walk"
     independent = load_config(overrides=["beyond.calibration.exploration=independent"])
-    _, event_cfg = _square_event(batch, independent, f"{tmp}/i.yaml")
+    _, event_cfg = _calibrated_event([batch], independent, f"{tmp}/i.yaml")
     free = load_config(overrides=["sensor.exploration.memory=false"])
 
     def times(backend, config, seed, n):
@@ -245,7 +247,9 @@ def test_the_walks_sighting_rate_is_the_sensors(tmp_path):
     """Fed the measured crossings per step and P(see | crossing), the exploration walk's
     sighting rate P_s is an outcome, not an input: it lies within 10 % of the sensor's measured
     P_s (square arena, 4 robots; 2 sensor runs of 400 s, 4 event runs of 600 s)."""
-    doc, walk_cfg = _square_event(_square_calibration(4, 45), load_config(), f"{tmp_path}/r.yaml")
+    doc, walk_cfg = _calibrated_event(
+        [_square_calibration(4, 45)], load_config(), f"{tmp_path}/r.yaml"
+    )
     assert walk_cfg["event"]["exploration"] == "walk"
     events = [
         RunSpec("event", "global", "square", 4, duration_s=600.0, seed=46, replica=i)
@@ -253,3 +257,73 @@ def test_the_walks_sighting_rate_is_the_sensors(tmp_path):
     ]
     p_s = np.mean([r["rates"]["p_s"] for r in run_batch(events, walk_cfg)])
     assert p_s == pytest.approx(doc["arenas"]["square"]["rates"]["p_s"]["value"], rel=0.10)
+
+
+# ---- the big arena's gap, and its cause: the robots' position error -----------------------
+
+
+@cache
+def _big(tmp: str) -> dict:
+    """The big arena under local communication (figure 4b): the calibration's measurement (2
+    sensor runs of 600 s with 5 and with 10 robots), the primitives it measures, and learning
+    times with 10 robots: the sensor backend, the event backend calibrated with the measured
+    position error (the default) and without it (the walk alone)."""
+    cfg = load_config()
+    batches = [
+        summarise(
+            RunSpec("sensor", "local", "big", n, duration_s=600.0, seed=47),
+            run_batch(
+                [
+                    RunSpec("sensor", "local", "big", n, duration_s=600.0, seed=47, replica=i)
+                    for i in range(2)
+                ],
+                cfg,
+            ),
+        )
+        for n in (5, 10)
+    ]
+    doc, default = _calibrated_event(batches, cfg, f"{tmp}/r.yaml", "big")
+    alone = load_config(overrides=["beyond.calibration.localisation=false"])
+    _, walk = _calibrated_event(batches, alone, f"{tmp}/w.yaml", "big")
+
+    def times(backend, config, seed, n):
+        out = run_batch(
+            [RunSpec(backend, "local", "big", 10, seed=seed, replica=i) for i in range(n)],
+            config,
+        )
+        return np.array([r["learning_time_s"] for r in out], dtype=float)
+
+    return {
+        "primitives": doc["arenas"]["big"]["primitives"],
+        "overlay": default["event"],
+        "sensor": times("sensor", cfg, 48, 24),
+        "event": times("event", default, 49, 72),
+        "walk": times("event", walk, 50, 72),
+    }
+
+
+@pytest.fixture(scope="module")
+def big(tmp_path_factory):
+    return _big(str(tmp_path_factory.mktemp("big")))
+
+
+def test_the_big_arenas_position_error_is_measured_and_fed(big):
+    """The cause, asserted: the sensor robots' odometry records a share of their sightings in a
+    wrong zone and forgets occupied zones at unseen visits (Clopper-Pearson lower bounds above
+    3 %), and the calibration gives both to the event backend's walk."""
+    for name, key in (("sighting_wrong_zone", "wrong_zone"), ("spot_miss", "spot_miss")):
+        assert big["primitives"][name]["ci_low"] > 0.03, name
+        assert big["overlay"][key] == pytest.approx(big["primitives"][name]["value"])
+
+
+def test_the_position_error_closes_the_big_arenas_gap(big):
+    """With 10 robots the walk alone learns faster than the sensor robots (Welch p < 0.05, at
+    24 sensor runs); fed the measured position error, the event backend agrees with them (25 %
+    or 2 combined SE, the goal's per-point rule) and is slower than the walk alone (Welch
+    p < 0.01; docs/hierarchy.md)."""
+    sensor, event, walk = big["sensor"], big["event"], big["walk"]
+    assert not np.isnan(sensor).any()
+    assert walk.mean() < sensor.mean()
+    assert stats.ttest_ind(walk, sensor, equal_var=False).pvalue < 0.05
+    assert _agree(event, sensor)
+    assert stats.ttest_ind(event, walk, equal_var=False).pvalue < 0.01

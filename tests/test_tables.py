@@ -12,13 +12,16 @@ from _pipeline_fakes import build_tables, fake_config
 from swarmmap.pipeline import sweeps
 from swarmmap.pipeline.tables import (
     RUNS_COLUMNS,
+    STEPS_METRIC,
     TABLE_COLUMNS,
     figure_jobs,
     fluctuation,
     read_table,
+    whole_steps,
     write_figure_tables,
 )
 from swarmmap.run.results import CorruptResultError
+from swarmmap.world.geometry import arena_from_config, constants_from_config, primitives
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -41,9 +44,9 @@ def built(tmp_path_factory, smoke):
 def test_columns_and_metrics(built):
     _, tables = built
     expected = {
-        "fig4": {"learning_time_s"},
+        "fig4": {"learning_time_s", STEPS_METRIC},
         "fig5": {"mean_correct", "mean_incorrect", "correct", "incorrect"},
-        "fig6": {"learning_time_s"},
+        "fig6": {"learning_time_s", STEPS_METRIC},
         "fig7": {"mean_correct", "mean_incorrect"},
         "fig8": {"correct", "incorrect"},
     }
@@ -57,6 +60,7 @@ def test_columns_and_metrics(built):
         series = [r for r in rows if r["metric"] in ("correct", "incorrect")]
         assert all(r["time_s"] is not None for r in series)
         assert all(r["time_s"] is None for r in rows if r not in series)
+        assert {r["backend"] for r in rows if r["metric"] == STEPS_METRIC} <= {"sensor"}
 
 
 def test_learning_time_statistics_match_the_runs(built, smoke):
@@ -64,7 +68,10 @@ def test_learning_time_statistics_match_the_runs(built, smoke):
     plan = sweeps.plan(smoke, ["analytic", "event", "sensor"])["fig4"]
     rows = read_table(tables["fig4"][0])
     runs = read_table(tables["fig4"][1])
+    steps = {(r["panel"], r["n_robots"]): r for r in rows if r["metric"] == STEPS_METRIC}
     for r in rows:
+        if r["metric"] == STEPS_METRIC:
+            continue
         if r["backend"] == "analytic":
             assert r["n_runs"] is None
             assert r["std"] is not None
@@ -82,6 +89,13 @@ def test_learning_time_statistics_match_the_runs(built, smoke):
             assert r["mean"] == pytest.approx(np.mean(learned))
         if len(learned) > 1:
             assert r["std"] == pytest.approx(np.std(learned, ddof=1))
+        if r["backend"] == "sensor" and learned:
+            step = primitives(
+                arena_from_config(r["arena"], smoke), constants_from_config(smoke)
+            ).step_s
+            whole = steps[(r["panel"], r["n_robots"])]
+            assert whole["mean"] == pytest.approx(np.mean([whole_steps(v, step) for v in learned]))
+            assert r["mean"] <= whole["mean"] <= r["mean"] + step
     assert {(r["backend"], r["variant"]) for r in rows} == {
         ("analytic", "as_printed"),
         ("analytic", "consistent"),

@@ -24,6 +24,13 @@ point should also be within :data:`POINT_TOLERANCE` (25 %) or two combined stand
 arena (``beyond.calibration.<arena>_robots``) and pools them. A figure point whose team size
 was measured is in sample; every other one is held out: the rates were never measured there.
 A calibration that only works in sample is not a model.
+
+*One clock.* The event backend and the model know a learning time only to the model step it
+falls in, and count it at the step's end (section 3.1); the sensor backend knows it to its
+control cycle. Counted alike, the sensor's would be half a step later on average, 1.74 s in the
+square arena, where the learning times are a few steps. The sensor's reference is therefore
+its learning times counted in whole steps (``learning_time_steps_s`` of the figure tables,
+:func:`swarmmap.pipeline.tables.whole_steps`); figures and the comparison keep its own.
 """
 
 from __future__ import annotations
@@ -35,6 +42,8 @@ from collections.abc import Iterable, Mapping, Sequence
 from typing import Any
 
 import numpy as np
+
+from swarmmap.pipeline.tables import STEPS_METRIC
 
 __all__ = [
     "AGREEMENT_COLUMNS",
@@ -135,11 +144,12 @@ def agreement_points(
     """
     measured = {a: {int(n) for n in ns} for a, ns in in_sample.items()}
     index: dict[tuple, Mapping[str, Any]] = {}
-    for r in rows:
-        metrics = METRICS.get(r["figure"], ())
-        if r["metric"] not in metrics or r.get("time_s") is not None:
+    # the sensor's learning times in whole steps replace its own (module docstring)
+    for r in sorted(rows, key=lambda r: r["metric"] == STEPS_METRIC):
+        metric = "learning_time_s" if r["metric"] == STEPS_METRIC else r["metric"]
+        if metric not in METRICS.get(r["figure"], ()) or r.get("time_s") is not None:
             continue
-        key = (r["figure"], r["panel"], r["n_robots"], r.get("period_s"), r["metric"])
+        key = (r["figure"], r["panel"], r["n_robots"], r.get("period_s"), metric)
         index[(*key, r["backend"], r["variant"])] = r
     points = sorted({k[:5] for k in index}, key=lambda k: (k[0], k[1], k[4], k[3] or 0, k[2]))
     out = []

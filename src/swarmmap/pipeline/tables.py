@@ -20,7 +20,9 @@ Two tables per figure:
     empty ``replica``.
 
 Metric names: ``learning_time_s``, ``mean_correct``, ``mean_incorrect`` (means over a run),
-``correct``, ``incorrect`` (along a run).
+``correct``, ``incorrect`` (along a run); for the sensor backend also
+``learning_time_steps_s``, its learning times counted in whole model steps
+(:func:`whole_steps`), the clock on which the event backend and the model count theirs.
 """
 
 from __future__ import annotations
@@ -124,6 +126,18 @@ def fluctuation(run: Mapping[str, Any], burn_in_s: float) -> float | None:
     return float(np.std(c)) if c.size >= 2 else None
 
 
+STEPS_METRIC = "learning_time_steps_s"
+"""The sensor backend's learning time counted in whole model steps (:func:`whole_steps`)."""
+
+
+def whole_steps(t: float, step_s: float) -> float:
+    """A time counted in whole model steps: the end of the step it falls in (step k is the
+    time (k - 1, k] step_s). The event backend and the model know a learning time only to its
+    step (section 3.1: T is a number of steps times the step), the sensor backend to its control
+    cycle; counted alike, the sensor's is on average half a step later."""
+    return math.ceil(t / step_s - 1e-9) * step_s
+
+
 def _stats(values: Sequence[float]) -> tuple[float | None, float | None]:
     if not values:
         return None, None
@@ -173,6 +187,14 @@ def _sim_rows(rows: _Rows, panel: Panel, point: SimPoint, runs: list[dict], burn
         times = [r["learning_time_s"] for r in runs if r["learning_time_s"] is not None]
         mean, std = _stats(times)
         rows.add(base, "learning_time_s", mean, std, len(times), len(runs) - len(times))
+        if point.backend == "sensor":
+            whole = [
+                whole_steps(r["learning_time_s"], r["step_s"])
+                for r in runs
+                if r["learning_time_s"] is not None
+            ]
+            mean, std = _stats(whole)
+            rows.add(base, STEPS_METRIC, mean, std, len(whole), len(runs) - len(whole))
     elif panel.kind == "means":
         for metric in ("mean_correct", "mean_incorrect"):
             mean, std = _stats([r[metric] for r in runs])
