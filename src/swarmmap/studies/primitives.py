@@ -51,12 +51,12 @@ from collections.abc import Mapping, Sequence
 from typing import Any
 
 import numpy as np
-from scipy import optimize, stats
 
 __all__ = [
     "PROPORTIONS",
     "jamming_window",
     "mean_usable",
+    "poisson_ci",
     "pooled_jamming_window",
     "pooled_revisit_cv",
     "primitive_counts",
@@ -136,7 +136,10 @@ def primitive_counts(result: Mapping[str, Any]) -> dict[str, tuple[float, float]
     return out
 
 
-def _poisson_ci(count: float, confidence: float) -> tuple[float, float]:
+def poisson_ci(count: float, confidence: float) -> tuple[float, float]:
+    """The exact (Garwood) interval of a Poisson count."""
+    from scipy import stats  # here, not at the top: the workflow imports this module to parse
+
     a = 1.0 - confidence
     lo = 0.0 if count == 0 else float(stats.chi2.ppf(a / 2, 2 * count)) / 2
     hi = float(stats.chi2.ppf(1 - a / 2, 2 * count + 2)) / 2
@@ -153,7 +156,7 @@ def ring_crossing_rates(
     out = []
     for c, m in zip(crossings, zones_per_ring, strict=True):
         exposure = robot_steps_total * m
-        lo, hi = _poisson_ci(float(c), confidence)
+        lo, hi = poisson_ci(float(c), confidence)
         out.append(
             {
                 "value": float(c) / exposure,
@@ -188,6 +191,8 @@ def jamming_window(jammed: float, runs: Sequence[tuple[float, int, float]]) -> f
 
     if expected(top) <= jammed:
         return top
+    from scipy import optimize
+
     return float(optimize.brentq(lambda w: expected(w) - jammed, 0.0, top, xtol=1e-12))
 
 
@@ -208,6 +213,8 @@ def pooled_jamming_window(
     if not rows:
         return None
     senders = sum(s for s, _, _ in rows)
+    from scipy import stats
+
     ci = stats.binomtest(round(jammed), round(senders)).proportion_ci(
         confidence_level=confidence, method="exact"
     )
@@ -251,6 +258,8 @@ def pooled_revisit_cv(
     mean, cv = revisit_law(pooled)
     low = high = None
     if len(laws) >= 2:
+        from scipy import stats
+
         half = float(stats.t.ppf(0.5 + confidence / 2, len(laws) - 1)) * float(
             np.std(laws, ddof=1) / math.sqrt(len(laws))
         )

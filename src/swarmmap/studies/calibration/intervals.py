@@ -21,7 +21,6 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
-from scipy import stats
 
 from swarmmap.studies import primitives as lower
 
@@ -57,6 +56,8 @@ def proportion_ci(count: float, exposure: float, confidence: float) -> tuple[flo
     ``exposure`` steps (rounded to whole steps, at least ``count``)."""
     k = round(count)
     n = max(k, round(exposure), 1)
+    from scipy import stats  # here, not at the top: the workflow imports this module to parse
+
     ci = stats.binomtest(k, n).proportion_ci(confidence_level=confidence, method="exact")
     return float(ci.low), float(ci.high)
 
@@ -110,6 +111,8 @@ def _estimate(name: str, per_run: Sequence[tuple[float, float]], confidence: flo
     rates = np.array([c / n for c, n in per_run if n > 0])
     if len(rates) >= 2:
         sem = float(np.std(rates, ddof=1) / math.sqrt(len(rates)))
+        from scipy import stats
+
         half = float(stats.t.ppf(0.5 + confidence / 2, len(rates) - 1)) * sem
         mean = float(np.mean(rates))
         runs_ci = (max(0.0, mean - half), mean + half)
@@ -132,9 +135,7 @@ def _estimate(name: str, per_run: Sequence[tuple[float, float]], confidence: flo
 def _poisson_rate(count: float, exposure: float, confidence: float) -> dict[str, float]:
     """A rate that may exceed 1 per step (zone crossings): count / exposure with the exact
     (Garwood) Poisson interval."""
-    a = 1.0 - confidence
-    lo = 0.0 if count == 0 else float(stats.chi2.ppf(a / 2, 2 * count)) / 2
-    hi = float(stats.chi2.ppf(1 - a / 2, 2 * count + 2)) / 2
+    lo, hi = lower.poisson_ci(count, confidence)
     return {
         "value": count / exposure,
         "ci_low": lo / exposure,
