@@ -44,6 +44,7 @@ import numpy as np
 
 from swarmmap.analytic import model_result
 from swarmmap.config import apply_overrides, load_config, validate
+from swarmmap.pipeline.tables import whole_steps
 from swarmmap.run.experiment import RunSpec, derive_seed, run_batch, summarise
 from swarmmap.studies import calibration
 
@@ -181,7 +182,7 @@ def main() -> None:
             f"{e.mean() / s.mean() - 1:+.0%}{note} | {m:.1f} | {m / e.mean() - 1:+.0%} |"
         )
         if a.whole_steps:
-            w = np.ceil(s / step - 1e-9) * step
+            w = np.array([whole_steps(t, step) if np.isfinite(t) else np.nan for t in s])
             row += (
                 f" {w.mean():.1f} +- {w.std(ddof=1) / np.sqrt(w.size):.1f} | "
                 f"{e.mean() / w.mean() - 1:+.0%} |"

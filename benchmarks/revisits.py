@@ -33,6 +33,7 @@ from swarmmap.run.experiment import RunSpec, scenario_for, seed_sequence
 from swarmmap.run.scenario import Streams
 from swarmmap.sensor import kernel
 from swarmmap.sensor.simulate import Simulation
+from swarmmap.studies import primitives
 
 COMM = {"small": "local", "big": "local", "square": "global"}
 
@@ -52,7 +53,7 @@ class _Entries:
                 self.entries[i].append((z, t / self.step_s))
 
 
-def revisit_law(sequences: list[list[tuple[int, float]]], n_zones: int) -> dict[str, float]:
+def sweep_law(sequences: list[list[tuple[int, float]]], n_zones: int) -> dict[str, float]:
     """Entries, mean and CV of the revisit time, share within a step, mean cover time."""
     gaps: list[float] = []
     covers: list[float] = []
@@ -153,13 +154,13 @@ def main() -> None:
         row(
             f"sensor, memory {'on' if memory else 'off'} (back {shares['back']:.2f}, least "
             f"{shares['least']:.2f}, {shares['crossings']:.2f} per step)",
-            revisit_law(seqs, zones.n_zones),
+            sweep_law(seqs, zones.n_zones),
         )
     for memory in (True, False):
         s = measured[memory]
         row(
             f"event walk, the sensor's shares with memory {'on' if memory else 'off'}",
-            revisit_law(_walk(a, zones, s["crossings"], s["least"], s["back"]), zones.n_zones),
+            sweep_law(_walk(a, zones, s["crossings"], s["least"], s["back"]), zones.n_zones),
         )
     s = measured[True]
     for follow in [1.0, *a.follow]:
@@ -167,12 +168,15 @@ def main() -> None:
             "event walk, always the least crossed"
             if follow == 1.0
             else f"event walk, the least crossed with probability {follow:g}",
-            revisit_law(_walk(a, zones, s["crossings"], follow, None), zones.n_zones),
+            sweep_law(_walk(a, zones, s["crossings"], follow, None), zones.n_zones),
         )
     p = s["crossings"] / zones.n_zones
+    share = np.asarray(zones.areas_m2) / float(np.sum(zones.areas_m2))
     print(
         f"\nIndependent crossings at the same rate, {p:.3f} per zone and step: revisit time"
-        f" geometric, mean {1 / p:.2f} steps, CV {math.sqrt(1 - p):.2f}, within 1 step {p:.2f}"
+        f" geometric, mean {1 / p:.2f} steps, CV {math.sqrt(1 - p):.2f}, within 1 step {p:.2f};"
+        f" each zone at its area share (the event backend's default), pooled: CV"
+        f" {primitives.geometric_revisit_cv(share * s['crossings']):.2f}"
     )
 
 

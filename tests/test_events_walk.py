@@ -120,29 +120,33 @@ def test_the_walk_refuses_the_ideal_and_plain_schemes(overrides, ideal):
 
 def test_the_revisit_law_of_a_walk_without_memory_is_kacs():
     """A walk without memory is a simple random walk on the zone graph: its stationary law
-    puts a zone of degree d at d / 2|E|, and a zone's mean return time is 2|E| / d moves
-    (Kac). Pooled over every re-entry (each zone's share of the entries is its stationary
-    weight) the mean revisit time is the number of zones, in moves: 16 / per_step steps in
-    the square. Counted from the walk's own clock, and recomputed from its entries."""
-    per_step = 2.0
-    walk = Walk(_square(), 1, per_step, None, None, np.random.default_rng(4))
-    entries = [(walk.zone[0], 0.0)]
-    for _ in range(40000):
+    puts a zone of degree d at d / 2|E|, so the mean number of moves between two entries of a
+    zone is 2|E| / d (Kac), which differs between the square's corner, edge and inner cells.
+    The walk's own counts (``revisits``, on its clock) equal those recomputed from its
+    entries."""
+    zones = _square()
+    degree = np.array([sum(1 for z in row if z >= 0) for row in zones.neighbours()])
+    walk = Walk(zones, 1, 2.0, None, None, np.random.default_rng(4))
+    entries = [(walk.zone[0], 0.0, 0)]
+    for k in range(1, 60001):
         t = walk.next_time(0)
-        entries.append((walk.move(0), t))
-    last, gaps = {}, []
-    for z, t in entries:
+        entries.append((walk.move(0), t, k))
+    last: dict[int, tuple[float, int]] = {}
+    gaps, moves = [], {z: [] for z in range(zones.n_zones)}
+    for z, t, k in entries:
         if z in last:
-            gaps.append(t - last[z])
-        last[z] = t
+            gaps.append(t - last[z][0])
+            moves[z].append(k - last[z][1])
+        last[z] = (t, k)
     count, total, squares = walk.revisits
     assert count == len(gaps)
     assert total == pytest.approx(sum(gaps))
     assert squares == pytest.approx(np.sum(np.square(gaps)))
-    mean = total / count
-    # the gaps of one zone are independent (renewal at each entry); pooled, 4 SE of the mean
-    se = np.std(gaps) / np.sqrt(count / 16)
-    assert abs(mean - 16 / per_step) < 4 * se
+    for z in range(zones.n_zones):
+        m = np.asarray(moves[z], dtype=float)
+        kac = degree.sum() / degree[z]
+        assert abs(m.mean() - kac) < 4 * m.std() / np.sqrt(m.size), (z, m.mean(), kac)
+    assert len({degree.sum() / d for d in degree}) == 3  # corner, edge and inner cells
 
 
 def test_the_rule_sweeps_more_evenly_than_a_walk_without_memory():

@@ -133,7 +133,7 @@ def test_the_exploration_walks_shares_are_recovered():
 def test_the_position_errors_effects_are_recovered():
     """A wrong-zone share and a spot miss fed to the event backend's walk (spot forgetting)
     come back from the calibration's measurement within their intervals, and the calibration's
-    walk overlay feeds them back (and drops both with ``beyond.calibration.localisation:
+    walk overlay feeds them back (and drops both with ``beyond.calibration.position_error:
     false``)."""
     wrong, miss = 0.2, 0.3
     walk = [
@@ -153,10 +153,40 @@ def test_the_position_errors_effects_are_recovered():
     measured = {"wrong_zone": "sighting_wrong_zone", "spot_miss": "spot_miss"}
     for fed in ("true", "false"):
         cfg = load_config(
-            overrides=["event.forgetting=spot", f"beyond.calibration.localisation={fed}"]
+            overrides=["event.forgetting=spot", f"beyond.calibration.position_error={fed}"]
         )
         doc = calibration.write_rates([batch], cfg, "/dev/null")
         event = calibration.calibrated_config(cfg, doc, "square", "event")["event"]
         for key, name in measured.items():
             expected = p[name]["value"] if fed == "true" else 0.0
             assert event[key] == pytest.approx(expected)
+
+
+def test_the_pooled_revisit_cv_and_its_geometric_reference():
+    """Pooled over runs by summing counts, sums and squares, with a bootstrap interval over
+    runs that holds the value and is the same on every call; the reference for independent
+    crossings is a mixture of geometric laws, sqrt(1 - p) when every zone has the same p."""
+
+    def run_of(gaps):
+        g = np.asarray(gaps, dtype=float)
+        return {
+            "spec": {"n_robots": 1},
+            "extra": {"revisit_counts": [g.size, g.sum(), (g**2).sum()], "steps": 100},
+        }
+
+    rng = np.random.default_rng(0)
+    runs = [run_of(rng.exponential(5.0, 200)) for _ in range(6)]
+    out = primitives.pooled_revisit_cv(runs, 0.95)
+    n, s, q = np.sum([r["extra"]["revisit_counts"] for r in runs], axis=0)
+    assert out["value"] == pytest.approx(np.sqrt(q / n - (s / n) ** 2) / (s / n))
+    assert out["ci_low"] < out["value"] < out["ci_high"]
+    assert 0.8 < out["value"] < 1.2  # exponential gaps: CV 1
+    assert primitives.pooled_revisit_cv(runs, 0.95) == out
+    assert primitives.pooled_revisit_cv(runs[:1], 0.95)["ci_low"] is None
+    p = np.full(16, 0.1)
+    assert primitives.geometric_revisit_cv(p) == pytest.approx(np.sqrt(0.9))
+    # unequal rates: the pooled law is wider than any zone's own
+    mixed = primitives.geometric_revisit_cv([0.01, 0.1, 0.3])
+    assert mixed > max(np.sqrt(1 - x) for x in (0.01, 0.1, 0.3))
+    draws = np.concatenate([rng.geometric(x, size=int(200000 * x)) for x in (0.01, 0.1, 0.3)])
+    assert mixed == pytest.approx(draws.std() / draws.mean(), rel=0.03)

@@ -169,6 +169,39 @@ def test_exploration_without_memory_turns_at_random_neighbours():
     assert free.extra["ring_visit_frequency"][-1] < 0.8
 
 
+def test_the_revisit_counts_are_every_robots_true_zone_reentries():
+    """The kernel's revisit law (``extra.revisit_counts``: re-entries, the sum of the steps
+    since the robot's previous entry of the zone, the sum of their squares) equals a recount
+    from every robot's true zone observed after each control cycle; with spot forgetting the
+    spot-miss exposure is the unseen visits of occupied zones."""
+    spec = RunSpec("sensor", "local", "small", 3, duration_s=150.0, seed=9)
+    sc = scenario_for(spec, load_config())
+    zone = [-1] * 3
+    entries: list[list[tuple[int, float]]] = [[], [], []]
+
+    def observe(sim, t, _events):
+        for i, z in enumerate(sim.ist[:, kernel.IS_TZONE].tolist()):
+            if z != zone[i]:
+                zone[i] = z
+                entries[i].append((z, t / sc.primitives.step_s))
+
+    sim = Simulation(sc, Streams.from_seed_sequence(seed_sequence(spec)), observer=observe)
+    extra = sim.run().extra
+    gaps = []
+    for seq in entries:
+        last: dict[int, float] = {}
+        for z, t in seq:
+            if z in last:
+                gaps.append(t - last[z])
+            last[z] = t
+    count, total, squares = extra["revisit_counts"]
+    assert count == len(gaps) > 100
+    assert total == pytest.approx(sum(gaps), rel=1e-9)
+    assert squares == pytest.approx(float(np.sum(np.square(gaps))), rel=1e-9)
+    seen, visits = extra["see_counts"]
+    assert extra["spot_miss_counts"][1] == visits - seen
+
+
 def test_workers_without_contact_pass_through_each_other():
     """The contact ablation (``sensor.robot_contact: false``): eight workers crowded in the
     small arena overlap and never meet by IR, where with contact (the default) they keep apart

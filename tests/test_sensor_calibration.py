@@ -25,7 +25,8 @@ from scipy import stats
 pytest.importorskip("pymunk")
 
 from swarmmap.config import load_config, validate
-from swarmmap.run.experiment import RunSpec, run, run_batch, summarise
+from swarmmap.pipeline.tables import whole_steps
+from swarmmap.run.experiment import RunSpec, run, run_batch, scenario_for, summarise
 from swarmmap.studies import calibration
 
 pytestmark = [pytest.mark.sensor, pytest.mark.slow]
@@ -203,12 +204,15 @@ def test_the_exploration_walk_closes_most_of_the_square_arenas_gap(square):
 
 @pytest.mark.xfail(
     strict=True,
-    reason="the walk (with the measured position error) is 34 % (2.9 combined SE) slower than "
-    "the sensor robot at these seeds; 4 % at the 32 sensor runs of docs/hierarchy.md",
+    reason="at these seeds the walk (with the measured position error) is 25 % (2.3 combined "
+    "SE) slower than the sensor robot in whole steps; -1 % at docs/hierarchy.md's 32 runs",
 )
 def test_event_agrees_with_the_sensor_in_the_square_arena(square):
+    """One robot, calibrated on one robot, on one clock: the sensor's learning times counted
+    in whole steps, as the event backend counts its own (the agreement stage's rule)."""
     sensor, _, _, walk = square
-    assert _agree(walk, sensor)
+    step = scenario_for(RunSpec("sensor", "global", "square", 1), load_config()).primitives.step_s
+    assert _agree(walk, np.array([whole_steps(t, step) for t in sensor]))
 
 
 def _walk_shares(memory: bool) -> dict[str, tuple[float, float]]:
@@ -283,7 +287,7 @@ def _big(tmp: str) -> dict:
         for n in (5, 10)
     ]
     doc, default = _calibrated_event(batches, cfg, f"{tmp}/r.yaml", "big")
-    alone = load_config(overrides=["beyond.calibration.localisation=false"])
+    alone = load_config(overrides=["beyond.calibration.position_error=false"])
     _, walk = _calibrated_event(batches, alone, f"{tmp}/w.yaml", "big")
 
     def times(backend, config, seed, n):

@@ -186,3 +186,13 @@ def test_cells_are_plain_numbers_whatever_their_type(tmp_path):
     rows = [{"a": np.float64(0.1), "b": np.int64(3), "c": np.bool_(True), "d": float("nan")}]
     write_table(path, ("a", "b", "c", "d"), rows)
     assert path.read_text().splitlines()[1] == "0.1,3,true,"
+
+
+def test_whole_steps_is_the_end_of_the_step_a_time_falls_in():
+    """Step k is the time (k - 1, k] steps: a time on a step's end stays, one just after it goes
+    to the next step's end, and 0 (known from the start) stays 0."""
+    step = 3.48
+    assert whole_steps(2 * step, step) == pytest.approx(2 * step)
+    assert whole_steps(2 * step + 1e-6, step) == pytest.approx(3 * step)
+    assert whole_steps(0.01, step) == pytest.approx(step)
+    assert whole_steps(0.0, step) == 0.0

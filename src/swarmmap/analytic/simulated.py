@@ -217,6 +217,11 @@ def process_from_config(
         raise ConfigError("event.forgetting", forgetting, "one of zone, spot")
     if global_forgetting not in ("broadcast", "none"):
         raise ConfigError("event.global_forgetting", global_forgetting, "one of broadcast, none")
+    spot_miss = float(options.get("spot_miss", 0.0))
+    if spot_miss and forgetting != "spot":
+        raise ConfigError(
+            "event.spot_miss", spot_miss, "0 with event.forgetting zone (a miss of a spot's pass)"
+        )
     return Process(
         comm=comm,
         n_robots=n_robots,
@@ -232,7 +237,7 @@ def process_from_config(
         global_forgetting=global_forgetting,
         omega=collision_fraction(options.get("jamming_window_s"), primitives.step_s),
         wrong_zone=float(options.get("wrong_zone", 0.0)),
-        spot_miss=float(options.get("spot_miss", 0.0)),
+        spot_miss=spot_miss,
     )
 
 

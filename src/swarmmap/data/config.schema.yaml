@@ -295,7 +295,7 @@ properties:
           spot while the robot misses the patch. 0, the default: only free zones are forgotten
           (section 3's model). Needs every crossing scheduled (event.exploration walk or
           event.plain), not --ideal. Measured by the calibration: the sensor robots' rule-2
-          triggers of occupied zones per visit that did not see the object
+          triggers of occupied zones per visit that did not see the object, capped at 1
           (docs/hierarchy.md).
   sensor:
     type: object
@@ -667,15 +667,16 @@ properties:
               crossing); walk_shares, the walk with the measured one-step shares of going back
               and of entering a least crossed neighbour (event.walk_back, event.walk_follow).
               docs/hierarchy.md measures the three against the sensor backend.
-          localisation:
+          position_error:
             type: boolean
             default: true
             description: >
               With the exploration walk, also give the event backend the two measured effects
               of the sensor robots' position error: the share of sightings recorded in a wrong
-              zone (event.wrong_zone) and, with spot forgetting, the share of a zone's unseen
-              visits that forget its object (event.spot_miss); false: neither (a robot that
-              always knows its zone).
+              zone (event.wrong_zone) and, when the event backend forgets by spot, rule 2's
+              triggers of occupied zones per unseen visit as the chance that such a visit
+              forgets (event.spot_miss, capped at 1); false: neither (a robot that always knows
+              its zone).
           analytic_variants:
             type: array
             items: {type: string, enum: [as_printed, consistent]}

@@ -473,8 +473,9 @@ class Simulation:
         self.see_counts[0] += self.n_sighting - seen
 
     def _sight_estimated(self, r: int, z: int, step: int) -> None:
-        """Robot r sees the object of zone z and records it where it believes it is: with
-        probability ``event.wrong_zone`` in a neighbour of z, drawn uniformly."""
+        """Robot r sees the object of zone z and records it (rule 1, section 2.3) where it
+        believes it is: with probability ``event.wrong_zone`` in a neighbour of z, drawn
+        uniformly, as a robot whose odometry (section 2.1) has drifted across a border."""
         if self.wrong_zone and self._u_sense() < self.wrong_zone:
             nb = self._neighbours[z]
             z = nb[min(len(nb) - 1, int(self._u_sense() * len(nb)))]

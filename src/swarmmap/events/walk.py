@@ -83,8 +83,9 @@ class Walk:
         self._entered[np.arange(n_robots), self.zone] = 0.0
         #: The shares the sensor backend measures, as (count, exposure) (module docstring).
         self.shares = {"back": [0, 0], "least": [0, 0]}
-        #: The law of a zone's revisit times, as the sensor backend counts it: re-entries, the
-        #: sum of the times since the robot's previous entry of the zone [steps], their squares.
+        #: The law of a zone's revisit times (how evenly section 2.3's exploration sweeps), as
+        #: the sensor backend counts it: re-entries, the sum of the times since the robot's
+        #: previous entry of the zone [steps], their squares.
         self.revisits = [0.0, 0.0, 0.0]
 
     def next_time(self, r: int) -> float:

@@ -385,7 +385,7 @@ def cycle(  # the fused kernel takes every array it touches; see the module docs
                     if patch_zone[o] == old_tz:  # a visit of an occupied zone ends
                         stats[ST_OCC_VISITS] += 1.0
                         stats[ST_OCC_VISITS_SEEN] += ist[i, IS_TVISIT]
-            if entered[i, tz] >= 0.0:  # the law of a zone's revisit times
+            if entered[i, tz] >= 0.0:  # the law of a zone's revisit times (2.3's sweep)
                 gap = now - entered[i, tz]
                 stats[ST_REVISITS] += 1.0
                 stats[ST_REVISIT_SUM] += gap

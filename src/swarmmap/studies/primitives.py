@@ -23,15 +23,19 @@ leaves implicit, and the sensor backend measures each (docs/hierarchy.md):
   the object's, because its position estimate was in another zone (odometry, section 2.1): the
   event backend's ``event.wrong_zone`` (its default 0: section 3's model locates every
   sighting exactly);
-- ``spot_miss``: with spot forgetting, of the visits (true zones) of an occupied zone that did
-  not see its object, the share in which rule 2 fired for it: the robot's estimated position
-  passed over the spot while the robot missed the patch (the event backend's
-  ``event.spot_miss``; its default 0: an occupied zone is never forgotten);
+- ``spot_miss``: with spot forgetting, rule 2's triggers of an occupied zone (the robot's
+  estimated position passed over its spot while the robot missed the patch) per visit (true
+  zone) of an occupied zone that did not see its object. A rate, not a share: one visit may
+  trigger more than once, and a trigger may come while the robot is in a neighbour. The event
+  backend's ``event.spot_miss`` (its default 0: an occupied zone is never forgotten) makes each
+  such visit forget with that chance, so that both forget occupied zones as often;
 - ``revisit_cv``: the coefficient of variation of the time between a robot's entries of one
   (true) zone, pooled over robots and zones (:func:`pooled_revisit_cv`): how evenly the robots
-  sweep the arena. Independent crossings revisit after a geometric time (CV close to 1), a
-  perfect sweep after exactly one sweep (CV 0); section 2.3's memory is what lowers it. The
-  exploration walk reports the same law of its own moves (``extra.revisit_counts``);
+  sweep the arena. Independent crossings (section 3's trials) revisit a zone after a geometric
+  time (CV sqrt(1 - p), close to 1); pooled over zones crossed at unequal rates they are a
+  mixture with a larger CV (:func:`geometric_revisit_cv`); a perfect sweep revisits after
+  exactly one sweep (CV 0), and section 2.3's memory is what lowers it. The exploration walk
+  reports the same law of its own moves (``extra.revisit_counts``);
 - ``jamming_window_s``: global communication, how close two broadcasts must be to collide
   (:func:`jamming_window`; the event backend's ``event.jamming_window_s``, one step by default).
 
@@ -53,17 +57,25 @@ from typing import Any
 import numpy as np
 
 __all__ = [
+    "BOOTSTRAP_RESAMPLES",
+    "BOOTSTRAP_SEED",
     "PROPORTIONS",
+    "geometric_revisit_cv",
     "jamming_window",
     "mean_usable",
     "poisson_ci",
     "pooled_jamming_window",
     "pooled_revisit_cv",
     "primitive_counts",
+    "revisit_law",
     "ring_crossing_rates",
     "robot_steps",
     "seconds",
 ]
+
+BOOTSTRAP_SEED = 20260101
+"""Entropy of the seed of :func:`pooled_revisit_cv`'s resamples (numpy's SeedSequence)."""
+BOOTSTRAP_RESAMPLES = 2000
 
 PROPORTIONS = (
     "see_given_crossing",
@@ -236,45 +248,61 @@ def revisit_law(counts: Sequence[float]) -> tuple[float, float]:
     return mean, math.sqrt(max(0.0, squares / n - mean * mean)) / mean
 
 
+def geometric_revisit_cv(cross: Sequence[float]) -> float:
+    """The CV of the revisit times pooled over every entry when zone z is crossed
+    independently with probability p_z a step (section 3's trials): a mixture of geometric
+    laws (mean 1 / p, second moment (2 - p) / p^2), each zone weighted by its share of the
+    entries, p_z / sum p. Equal p gives sqrt(1 - p)."""
+    p = np.asarray([x for x in cross if x > 0], dtype=float)
+    w = p / p.sum()
+    mean = float(np.sum(w / p))
+    second = float(np.sum(w * (2.0 - p) / p**2))
+    return math.sqrt(second - mean * mean) / mean
+
+
 def pooled_revisit_cv(
     runs: Sequence[Mapping[str, Any]], confidence: float
 ) -> dict[str, Any] | None:
-    """The CV of the revisit times of ``runs`` (those with ``extra.revisit_counts``), pooled
-    by summing their counts, sums and squares, with the t interval of the per-run CVs as its
-    interval (revisits of one robot are not independent: the runs are); None without a
-    revisit. ``sequences`` lists each run's robots and steps per robot, the exposure a walk
-    must have to be compared with it (:mod:`swarmmap.studies.calibration.sweep`)."""
-    laws, pooled, sequences = [], np.zeros(3), []
-    for r in runs:
-        counts = (r.get("extra") or {}).get("revisit_counts")
-        if not counts or counts[0] < 2:
-            continue
-        laws.append(revisit_law(counts)[1])
-        pooled += np.asarray(counts, dtype=float)
-        n = int(r["spec"]["n_robots"])
-        sequences.append([n, robot_steps(r) / n])
-    if not laws:
-        return None
-    mean, cv = revisit_law(pooled)
-    low = high = None
-    if len(laws) >= 2:
-        from scipy import stats
+    """The CV of the revisit times of ``runs`` (those with ``extra.revisit_counts``: section
+    2.3's sweep), pooled by summing their counts, sums and squares; None without a revisit.
 
-        half = float(stats.t.ppf(0.5 + confidence / 2, len(laws) - 1)) * float(
-            np.std(laws, ddof=1) / math.sqrt(len(laws))
+    Revisits of one robot are not independent, runs are: the interval is the percentile
+    interval of the same pooled CV over :data:`BOOTSTRAP_RESAMPLES` resamples of the runs
+    (with replacement, from a fixed seed: the same runs give the same interval), None with one
+    run.
+    """
+    per_run = [
+        np.asarray(c, dtype=float)
+        for r in runs
+        if (c := (r.get("extra") or {}).get("revisit_counts")) and c[0] >= 2
+    ]
+    if not per_run:
+        return None
+    counts = np.stack(per_run)
+    mean, cv = revisit_law(counts.sum(axis=0))
+    low = high = None
+    if len(per_run) >= 2:
+        rng = np.random.default_rng(np.random.SeedSequence(BOOTSTRAP_SEED))
+        picks = rng.integers(len(per_run), size=(BOOTSTRAP_RESAMPLES, len(per_run)))
+        sums = counts[picks].sum(axis=1)
+        n, total, squares = sums.T
+        means = total / n
+        cvs = np.sqrt(np.maximum(0.0, squares / n - means * means)) / means
+        low, high = (
+            float(q) for q in np.quantile(cvs, [(1 - confidence) / 2, (1 + confidence) / 2])
         )
-        low, high = float(np.mean(laws)) - half, float(np.mean(laws)) + half
     return {
         "value": cv,
         "ci_low": low,
         "ci_high": high,
         "runs_ci_low": low,
         "runs_ci_high": high,
-        "count": float(pooled[0]),
-        "exposure_steps": float(sum(n * steps for n, steps in sequences)),
+        "count": float(counts[:, 0].sum()),
+        "exposure_steps": float(
+            sum(robot_steps(r) for r in runs if (r.get("extra") or {}).get("revisit_counts"))
+        ),
         "mean_steps": mean,
-        "n_runs": len(laws),
-        "sequences": sequences,
+        "n_runs": len(per_run),
     }
 
 

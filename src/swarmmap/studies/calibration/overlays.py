@@ -67,7 +67,8 @@ RATES_COLUMNS = (
 )
 
 
-#: The exploration walk's event keys, which the ideal mode refuses (events.zones.check_exploration).
+#: The exploration walk's event keys and the position error's, which need the walk's scheduled
+#: crossings and which the ideal mode refuses (events.zones.check_exploration).
 _WALK_KEYS = ("exploration", "walk_back", "walk_follow", "wrong_zone", "spot_miss")
 
 
@@ -262,9 +263,10 @@ def _walk_overlay(
     measured one-step shares; ``independent``, none (empty). The walk sees an entered object
     with the measured P(see | crossing) of true zones, so that P_s is its outcome, not an
     input (docs/hierarchy.md says why the rule is the default). With
-    ``beyond.calibration.localisation`` it also has the sensor robots' position error, as
-    measured: sightings recorded in a wrong zone and, with spot forgetting, unseen visits of an
-    occupied zone that forget it."""
+    ``beyond.calibration.position_error`` it also has the sensor robots' position error, as
+    measured: sightings recorded in a wrong zone and, when the event backend forgets by spot,
+    the rule-2 triggers of occupied zones per unseen visit, as the chance that such a visit
+    forgets its zone (capped at 1)."""
     mode = config["beyond"]["calibration"]["exploration"]
     see = prims.get("see_given_crossing")
     if mode == "independent" or not see:
@@ -274,10 +276,13 @@ def _walk_overlay(
         shares = {"walk_back": back["value"], "walk_follow": follow["value"]}
     else:  # section 2.3's rule: always a least crossed neighbour, the schema's default
         shares = {"walk_back": None, "walk_follow": 1.0}
-    if config["beyond"]["calibration"]["localisation"]:
-        for key, name in (("wrong_zone", "sighting_wrong_zone"), ("spot_miss", "spot_miss")):
-            if prims.get(name):
-                shares[key] = prims[name]["value"]
+    if config["beyond"]["calibration"]["position_error"]:
+        wrong = prims.get("sighting_wrong_zone")
+        if wrong:
+            shares["wrong_zone"] = wrong["value"]
+        miss = prims.get("spot_miss")
+        if miss and config["event"]["forgetting"] == "spot":  # a rate: at most once a visit
+            shares["spot_miss"] = min(1.0, miss["value"])
     return {"exploration": "walk", "see_given_crossing": see["value"], **shares}
 
 
@@ -368,9 +373,9 @@ def write_rates(
             jam["measured_over_geometric"] = jam["value"] / geo["step_s"]
             entry["jamming_window_s"] = jam
         if m.get("revisit_cv") is not None:
-            # independent crossings at one a step: geometric revisits, CV sqrt(1 - S_zone / A)
+            # independent crossings at one a step, zone z at S_zone / A: pooled like the counts
             share = np.asarray(ar.zones.areas_m2) / ar.area_m2
-            geometric = lower.mean_usable(np.sqrt(1.0 - share), _usable(config, arena))
+            geometric = lower.geometric_revisit_cv(share)
             entry["revisit_cv"] = {**m["revisit_cv"], "geometric": geometric}
         if per_step is not None and "crossings_per_ring" in m:
             ring, n_rings = ar.zones.ring_index()
