@@ -104,27 +104,33 @@ def test_jamming_window_law():
     assert primitives.jamming_window(5.0, [(10.0, 1, 100.0)]) == 0.0  # one robot never jams
 
 
+def _walk_measured(*settings):
+    """The calibration's measurement of event runs of the exploration walk (2.5 moves a step;
+    2 robots in the square, 4 runs of 600 s): the primitives as dicts, and the batch."""
+    walk = ["event.exploration=walk", "event.crossings_per_step=2.5", *settings]
+    m, _zr, _sc, batch = _measured("global", "square", 2, walk, duration=600.0)
+    return {k: v.as_dict() for k, v in m["primitives"].items()}, batch
+
+
+def _walk_overlay(batch, overrides):
+    """The event overlay the calibration writes for ``batch`` under ``overrides``."""
+    cfg = load_config(overrides=overrides)
+    doc = calibration.write_rates([batch], cfg, "/dev/null")
+    return calibration.calibrated_config(cfg, doc, "square", "event")["event"]
+
+
 def test_the_exploration_walks_shares_are_recovered():
     """The walk's shares of going back and of entering a least crossed neighbour, fed to the
     event backend, come back from the calibration's measurement within their intervals, and
     the calibration's overlay with ``exploration: walk`` feeds them back."""
     back, follow = 0.15, 0.6
-    walk = [
-        "event.exploration=walk",
-        "event.crossings_per_step=2.5",
-        f"event.walk_back={back}",
-        f"event.walk_follow={follow}",
-    ]
-    m, _zr, _sc, batch = _measured("global", "square", 2, walk, duration=600.0)
-    p = {k: v.as_dict() for k, v in m["primitives"].items()}
+    p, batch = _walk_measured(f"event.walk_back={back}", f"event.walk_follow={follow}")
     _inside(p["walk_back"], back)
     _inside(p["walk_follow"], follow)
     see = p["see_given_crossing"]["value"]
     for mode, fed in (("walk_shares", (p["walk_back"]["value"], p["walk_follow"]["value"])),
                       ("walk", (None, 1.0))):  # fmt: skip
-        cfg = load_config(overrides=[f"beyond.calibration.exploration={mode}"])
-        doc = calibration.write_rates([batch], cfg, "/dev/null")
-        event = calibration.calibrated_config(cfg, doc, "square", "event")["event"]
+        event = _walk_overlay(batch, [f"beyond.calibration.exploration={mode}"])
         assert event["exploration"] == "walk"
         assert (event["walk_back"], event["walk_follow"]) == pytest.approx(fed)
         assert event["see_given_crossing"] == pytest.approx(see)
@@ -136,27 +142,21 @@ def test_the_position_errors_effects_are_recovered():
     walk overlay feeds them back (and drops both with ``beyond.calibration.position_error:
     false``)."""
     wrong, miss = 0.2, 0.3
-    walk = [
+    p, batch = _walk_measured(
         "event.forgetting=spot",
-        "event.exploration=walk",
-        "event.crossings_per_step=2.5",
         "event.see_given_crossing=0.5",
         f"event.wrong_zone={wrong}",
         f"event.spot_miss={miss}",
-    ]
-    m, _zr, _sc, batch = _measured("global", "square", 2, walk, duration=600.0)
-    p = {k: v.as_dict() for k, v in m["primitives"].items()}
+    )
     _inside(p["sighting_wrong_zone"], wrong)
     _inside(p["spot_miss"], miss)
     assert p["sighting_wrong_zone"]["exposure_steps"] > 100  # sightings made
     assert p["spot_miss"]["exposure_steps"] > 100  # unseen visits of occupied zones
     measured = {"wrong_zone": "sighting_wrong_zone", "spot_miss": "spot_miss"}
     for fed in ("true", "false"):
-        cfg = load_config(
-            overrides=["event.forgetting=spot", f"beyond.calibration.position_error={fed}"]
+        event = _walk_overlay(
+            batch, ["event.forgetting=spot", f"beyond.calibration.position_error={fed}"]
         )
-        doc = calibration.write_rates([batch], cfg, "/dev/null")
-        event = calibration.calibrated_config(cfg, doc, "square", "event")["event"]
         for key, name in measured.items():
             expected = p[name]["value"] if fed == "true" else 0.0
             assert event[key] == pytest.approx(expected)
