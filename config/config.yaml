@@ -49,7 +49,7 @@ figures:
     series_duration_periods: 10
   fig6:
     robots: [1, 2, 3, 4]
-    runs: 20                 # cheap runs (a learning time of a few steps): enough to judge them
+    runs: 100                # cheap runs (a learning time of a few steps): enough to judge them
   fig7:
     robots: [1, 2, 3, 4]
     periods_s: [50, 100, 200]
