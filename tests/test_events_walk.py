@@ -125,7 +125,7 @@ def test_the_revisit_law_of_a_walk_without_memory_is_kacs():
     The walk's own counts (``revisits``, on its clock) equal those recomputed from its
     entries."""
     zones = _square()
-    degree = np.array([sum(1 for z in row if z >= 0) for row in zones.neighbours()])
+    degree = np.array([len(row) for row in zones.neighbour_lists()])
     walk = Walk(zones, 1, 2.0, None, None, np.random.default_rng(4))
     entries = [(walk.zone[0], 0.0, 0)]
     for k in range(1, 60001):

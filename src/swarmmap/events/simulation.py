@@ -195,7 +195,7 @@ class Simulation:
         self._visit_gap = self._geo("motion", prim.p_db)
         self._u_sense = Uniform(streams.sensing)
         self._ring = rates.ring.tolist()
-        self._neighbours = [[int(z) for z in row if z >= 0] for row in arena.zones.neighbours()]
+        self._neighbours = arena.zones.neighbour_lists()
         self._see = rates.see.tolist()
         self._sight_p = rates.sight.tolist()
 

@@ -20,9 +20,10 @@ Both shares are what the sensor backend measures of its robots' true-zone change
 (:mod:`swarmmap.sensor.measure`, ``walk_counts``): a robot that turns towards its target by a
 random angle often enters another zone, and it rarely turns back. ``Walk`` counts the same
 shares of its own moves, so that a calibration can be checked against the walk it feeds. The
-calibration's default feeds the rule itself (``walk_follow`` 1, ``walk_back`` null), whose
-sweep matches the sensor robots' (the law of a zone's revisit times, docs/hierarchy.md); the
-one-step shares sweep like a robot without memory.
+calibration's default feeds the rule itself (``walk_follow`` 1, ``walk_back`` null): in the
+square arena its sweep matches the sensor robots' (the law of a zone's revisit times), in the
+round ones it is somewhat more even (docs/hierarchy.md); the one-step shares sweep like a
+robot without memory.
 
 The start zone is drawn with probability proportional to its area (a robot placed uniformly on
 the floor) and counts as crossed once, as a sensor robot counts the zone it starts in.
@@ -68,7 +69,7 @@ class Walk:
         back: float | None,
         rng: np.random.Generator,
     ) -> None:
-        self._neighbours = [[int(z) for z in row if z >= 0] for row in zones.neighbours()]
+        self._neighbours = zones.neighbour_lists()
         self._rng = rng
         self._mean_gap = 1.0 / per_step
         self._follow = follow

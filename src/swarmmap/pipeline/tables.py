@@ -188,11 +188,7 @@ def _sim_rows(rows: _Rows, panel: Panel, point: SimPoint, runs: list[dict], burn
         mean, std = _stats(times)
         rows.add(base, "learning_time_s", mean, std, len(times), len(runs) - len(times))
         if point.backend == "sensor":
-            whole = [
-                whole_steps(r["learning_time_s"], r["step_s"])
-                for r in runs
-                if r["learning_time_s"] is not None
-            ]
+            whole = [whole_steps(t, runs[0]["step_s"]) for t in times]  # one step a point
             mean, std = _stats(whole)
             rows.add(base, STEPS_METRIC, mean, std, len(whole), len(runs) - len(whole))
     elif panel.kind == "means":

@@ -81,6 +81,7 @@ def measurements(
     free_exits: int = 0,
     occupied_exits: int = 0,
     free_zones: float = 0.0,
+    spot: bool = False,
 ) -> tuple[dict[str, float], dict[str, Any], dict[str, int]]:
     """(rates, extra, counted events) of a finished run from the kernel's statistics.
 
@@ -181,4 +182,7 @@ def measurements(
         "odometry_reset_db": int(stats[kernel.ST_DB_RESET]),
         "crossing": int(stats[kernel.ST_TRUE_CROSS]),
     }
+    if spot:  # rule 2's triggers of occupied zones, and their unseen visits (a rate per visit)
+        seen, visits = extra["see_counts"]
+        extra["spot_miss_counts"] = [float(occupied_exits), visits - seen]
     return rates, extra, events

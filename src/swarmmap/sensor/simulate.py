@@ -325,15 +325,13 @@ class Simulation:
             free_exits=self.free_exits,
             occupied_exits=self.occupied_exits,
             free_zones=self._free_zone_s / self.t if self.t > 0 else 0.0,
+            spot=self.params.forgetting == "spot",
         )
         events = dict(self.events)
         events.update({k: v for k, v in counted.items() if v})
         extra["all_known_once_s"] = self.all_known_once_s
         extra["database_present"] = self.database_present
         extra["positioning"] = self.params.positioning
-        if self.params.forgetting == "spot":  # rule 2 of occupied zones per unseen visit
-            seen, visits = extra["see_counts"]
-            extra["spot_miss_counts"] = [float(self.occupied_exits), visits - seen]
         return Outcome(
             trace=self.trace,
             duration_s=duration_s,

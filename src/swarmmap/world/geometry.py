@@ -145,6 +145,10 @@ class ZoneGrid:
                     out[row * g + col, : len(cand)] = cand
         return out
 
+    def neighbour_lists(self) -> list[list[int]]:
+        """:meth:`neighbours` without its padding: each zone's neighbours, as Python ints."""
+        return [[int(z) for z in row if z >= 0] for row in self.neighbours()]
+
     @classmethod
     def polar(cls, radius_m: float, rings: int, sectors: int, patch_radius_m: float) -> ZoneGrid:
         """Polar grid of ``rings`` equal-width rings by ``sectors`` equal sectors."""
