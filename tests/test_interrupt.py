@@ -93,8 +93,16 @@ def tables_of(folder: Path) -> dict[str, bytes]:
 
 
 def result_files(folder: Path) -> list[Path]:
+    """Every result file present now. Interrupted, Snakemake can remove the empty output folder of
+    a job it stops, so a folder may vanish while it is listed: it held no result."""
     root = folder / RESULTS
-    return sorted(p for sub in ("runs", "analytic") for p in (root / sub).rglob("*.json"))
+    files: list[Path] = []
+    for sub in ("runs", "analytic"):
+        try:
+            files += (root / sub).rglob("*.json")
+        except FileNotFoundError:
+            continue
+    return sorted(files)
 
 
 def scan(folder: Path) -> int:
