@@ -6,6 +6,9 @@ site_description: >-
 docs_dir: docs
 site_dir: site
 strict: true
+# the griffe extension below is code, not a page
+exclude_docs: |
+  *.py
 theme:
   name: material
   features:
@@ -26,6 +29,9 @@ plugins:
         python:
           paths: [src]
           options:
+            # the docstrings' Sphinx roles (:func:`x`) as links (a path from the repository root)
+            extensions:
+              - docs/griffe_roles.py:SphinxRoles
             docstring_style: numpy
             show_source: false
             show_root_heading: true
