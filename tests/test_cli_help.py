@@ -4,9 +4,11 @@ commands at the end of each subcommand's help that parse as written."""
 from __future__ import annotations
 
 import argparse
+import re
 import shlex
 import subprocess
 import sys
+from pathlib import Path
 
 import pytest
 
@@ -29,7 +31,23 @@ def _help(*args: str) -> str:
     return done.stdout
 
 
-MARKUP = ("``", ":mod:", ":func:", ":class:", "DESIGN.md", "STYLE.md", "issue ")
+ROOT = Path(__file__).resolve().parents[1]
+# reST markup (a backtick, double or single; a role such as :mod:), files the repository does
+# not hold, issue numbers
+MARKUP = ("`", "DESIGN.md", "STYLE.md", "issue ")
+ROLE = re.compile(r":[a-z]+:")
+# a path the help names: a file with its extension, or a folder with its final slash
+PATH = re.compile(r"[\w./-]+\.(?:md|rst|yaml|yml|py|json|csv|toml|txt)\b|[\w./-]+/(?=[\s;,)]|$)")
+# what the help names that is not a file of the repository: the files a command writes
+WRITTEN = {"run.json", "run.png", "run.gif"}
+
+
+def _check_plain(text: str) -> None:
+    for markup in MARKUP:
+        assert markup not in text, markup
+    assert not ROLE.search(text), ROLE.search(text)
+    for path in set(PATH.findall(text)) - WRITTEN:
+        assert (ROOT / path).exists(), f"the help names {path}, which the repository lacks"
 
 
 @pytest.mark.slow
@@ -37,42 +55,59 @@ MARKUP = ("``", ":mod:", ":func:", ":class:", "DESIGN.md", "STYLE.md", "issue ")
 def test_help_is_plain_text_and_self_contained(command):
     """As the command prints it, in its own process (the quick test below checks the same
     texts in this one)."""
-    text = _help(*([command] if command else []))
-    for markup in MARKUP:
-        assert markup not in text, markup
+    _check_plain(_help(*([command] if command else [])))
 
 
 def test_the_help_texts_are_plain_and_self_contained():
     for parser in (build_parser(), *_subparsers().values()):
-        text = parser.format_help()
-        for markup in MARKUP:
-            assert markup not in text, markup
+        _check_plain(parser.format_help())
 
 
-@pytest.mark.parametrize("command", COMMANDS)
+def test_the_checks_catch_markup_and_missing_files():
+    for bad in ("see ``x``", "see `x`", "(:mod:`swarmmap`)", "as docs/no-such.md says"):
+        with pytest.raises(AssertionError):
+            _check_plain(bad)
+    _check_plain("a config YAML, e.g. config/config.yaml; presets of config/readings/")
+
+
+def _parser(command: str) -> argparse.ArgumentParser:
+    return _subparsers()[command] if command else build_parser()
+
+
+@pytest.mark.parametrize("command", ["", *COMMANDS])
 def test_every_flag_has_a_help_line_and_shows_its_default(command):
-    parser = _subparsers()[command]
+    parser = _parser(command)
     for action in parser._actions:
-        assert action.help, action.option_strings
-    text = parser.format_help()
+        if isinstance(action, argparse._SubParsersAction):  # the commands: each has its line
+            assert all(a.help for a in action._choices_actions)
+        else:
+            assert action.help, action.option_strings
+    text = " ".join(parser.format_help().split())  # as wrapped, each default on one line
     for action in parser._actions:
         default = action.default
-        if isinstance(default, int | float) and not isinstance(default, bool):
+        if default is argparse.SUPPRESS:  # --help, --version, the subcommand
+            continue
+        if isinstance(default, str | int | float) and not isinstance(default, bool):
             # the help line of a flag with a value by default says it
             assert f"(default: {default})" in text, action.option_strings
+        elif action.option_strings and action.nargs != 0 and default is None:
+            # no value by default: the help says what its absence means, or it is required
+            assert action.required or "default" in action.help, action.option_strings
 
 
-@pytest.mark.parametrize("command", COMMANDS)
+@pytest.mark.parametrize("command", ["", *COMMANDS])
 def test_help_ends_with_two_or_three_examples_that_parse(command):
-    parser = _subparsers()[command]
+    parser = _parser(command)
     text = parser.format_help().rstrip()
     examples = text.split("examples:\n", 1)[1].splitlines()
     assert 2 <= len(examples) <= 3
     for line in examples:
         argv = shlex.split(line)
-        assert argv[:2] == ["swarmmap", command]
+        assert argv[0] == "swarmmap"
+        if command:
+            assert argv[1] == command
         args = build_parser().parse_args(argv[1:])  # exits 2 on a flag the parser refuses
-        assert args.command == command
+        assert args.command == (command or argv[1])
 
 
 @pytest.mark.slow

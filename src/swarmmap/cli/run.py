@@ -89,7 +89,7 @@ def add_parser(sub: Any) -> None:
         "--replica",
         type=nonnegative_int,
         metavar="I",
-        help="run replica I alone (as the I-th of any --runs R > I)",
+        help="run replica I alone, as the I-th of any --runs R > I (default: replicas 0 to R-1)",
     )
     p.add_argument(
         "--seed", type=nonnegative_int, default=0, metavar="SEED", help="root seed of the replicas"
@@ -107,7 +107,9 @@ def add_parser(sub: Any) -> None:
         help="the model's assumptions (event backend): P_s sightings, no false forgetting",
     )
     p.add_argument(
-        "--out", metavar="FILE", help="write the JSON result to FILE (atomically: whole or not)"
+        "--out",
+        metavar="FILE",
+        help="also write the JSON result to FILE, atomically: whole or not (default: no file)",
     )
     p.set_defaults(handler=main)
 
