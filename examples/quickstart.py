@@ -80,7 +80,7 @@ model = swarmmap.sweep(
 )
 sims = runs.groupby("n_robots")["learning_time_s"].agg(["mean", "sem"])
 
-fig, ax = plt.subplots(figsize=(6, 3.5))
+fig, ax = plt.subplots(figsize=(6, 3.5), layout="constrained")
 ax.errorbar(sims.index, sims["mean"], yerr=sims["sem"], fmt="o", capsize=3, label="event (6 runs)")
 for variant, one in model.groupby("variant"):
     ax.plot(one["n_robots"], one["mean_time_s"], marker=".", label=f"model, {variant}")

@@ -109,6 +109,9 @@ def test_model_gives_what_swarmmap_model_prints(capsys):
     row = m.to_dataframe().iloc[0]
     assert row["mean_correct"] == m.result["mean_correct"]
     assert row["primitives.p_s"] == m.result["primitives"]["p_s"]
+    ax = m.plot()
+    assert [line.get_label() for line in ax.lines] == ["analytic: correct", "analytic: incorrect"]
+    _assert_labels_inside(ax)
 
 
 def test_the_frames_hold_every_run_and_its_outputs():
@@ -133,6 +136,17 @@ def test_the_frames_hold_every_run_and_its_outputs():
     ax = sim.plot()
     assert ax.get_xlabel() == "time [s]"
     assert len(ax.lines) == 2 * 3 + 2  # each run thin, the mean thick, for both counts
+    _assert_labels_inside(ax)
+
+
+def _assert_labels_inside(ax):
+    """The axis labels are drawn inside the figure (a saved PNG shows them whole)."""
+    ax.figure.canvas.draw()
+    inside = ax.figure.bbox
+    for label in (ax.xaxis.label, ax.yaxis.label):
+        box = label.get_window_extent()
+        assert box.y0 >= inside.y0
+        assert box.x0 >= inside.x0, label.get_text()
 
 
 GRID = {

@@ -10,7 +10,10 @@ import pytest
 from nbclient import NotebookClient
 
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
-BUDGET_S = 600  # a whole notebook, on a shared 2-core machine
+# nbclient's timeout is per cell: one cell taking longer fails the test. The whole notebook
+# took 17.3 s here with numba's cache cleared and 4.9 s with it warm (pytest --durations=1
+# tests/test_examples.py, on the shared 2-core machine).
+CELL_BUDGET_S = 120
 
 
 @pytest.mark.slow
@@ -21,7 +24,7 @@ def test_quickstart_runs_and_draws_its_figures(tmp_path, monkeypatch):
     monkeypatch.setenv("PYTHONPATH", os.pathsep.join([src, os.environ.get("PYTHONPATH", "")]))
     monkeypatch.setenv("MPLBACKEND", "module://matplotlib_inline.backend_inline")
     client = NotebookClient(
-        nb, timeout=BUDGET_S, kernel_name="python3", resources={"metadata": {"path": tmp_path}}
+        nb, timeout=CELL_BUDGET_S, kernel_name="python3", resources={"metadata": {"path": tmp_path}}
     )
     try:
         client.execute()

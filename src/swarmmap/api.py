@@ -220,8 +220,8 @@ class ModelResult:
 def _plot_series(table: pd.DataFrame, label: str, ax: Axes | None) -> Axes:
     import matplotlib.pyplot as plt
 
-    if ax is None:
-        _, ax = plt.subplots(figsize=(6, 3.5))
+    if ax is None:  # constrained: the axis labels stay inside the saved figure
+        _, ax = plt.subplots(figsize=(6, 3.5), layout="constrained")
     runs = table["replica"].nunique()
     for what, colour in (("correct", "tab:green"), ("incorrect", "tab:red")):
         if runs > 1:
