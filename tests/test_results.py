@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+from pathlib import Path
 
 import pytest
 
@@ -65,6 +66,29 @@ def test_the_previous_format_is_still_read(results, tmp_path):
         assert {k: v for k, v in back.items() if k not in ("format", "runs")} == {
             k: v for k, v in now.items() if k not in ("format", "runs")
         }
+
+
+FORMAT_1 = Path(__file__).parent / "data" / "format1"
+
+
+@pytest.mark.parametrize(
+    ("name", "kind", "expected"),
+    [("run.json", "run", {"replica": 0}), ("batch.json", "batch", {"replica": None})],
+)
+def test_files_the_format_1_code_wrote_are_still_read(name, kind, expected):
+    """Written by ``swarmmap run --out`` at the last commit of format 1, indented and without
+    the keys added since (the spec's reading, the event backend's extra counts)."""
+    path = FORMAT_1 / name
+    assert path.read_text().startswith("{\n ")  # as format 1 wrote it
+    back = read_result(path, {"backend": "event", "n_robots": 3, "seed": 4, **expected})
+    assert back["format"] == f"swarmmap-{kind}/1"
+    assert "reading" not in back["spec"]
+    if kind == "batch":
+        assert back["n_runs"] == len(back["runs"]) == 2
+        assert {r["format"] for r in back["runs"]} == {"swarmmap-run/1"}
+    else:
+        assert back["learned"]
+        assert back["learning_time_s"] > 0
 
 
 def test_a_format_1_file_is_still_checked(results, tmp_path):
