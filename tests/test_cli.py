@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import shlex
+
 import pytest
 
 from swarmmap.cli import main
@@ -48,3 +50,36 @@ def test_help_lists_commands(capsys):
         main(["--help"])
     assert info.value.code == 0
     assert "run" in capsys.readouterr().out
+
+
+def test_rerun_prints_the_command_that_writes_the_same_bytes(capsys, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    first = tmp_path / "first.json"
+    assert (
+        main([*BASE, "--period", "20", "--duration", "40", "--seed", "3", "--out", str(first)]) == 0
+    )
+    capsys.readouterr()
+    assert main(["rerun", str(first), "--out", "again.json"]) == 0
+    command = capsys.readouterr().out.strip()
+    argv = shlex.split(command)
+    assert argv[:2] == ["swarmmap", "run"]
+    assert argv[-2:] == ["--out", "again.json"]
+    assert main(argv[1:]) == 0
+    assert (tmp_path / "again.json").read_bytes() == first.read_bytes()
+
+
+@pytest.mark.parametrize(
+    ("argv", "needle"),
+    [(["rerun", "missing.json"], "RESULT"), (["rerun", "bad.json"], "bad.json")],
+)
+def test_rerun_refuses_a_missing_or_corrupt_result_in_one_line(
+    argv, needle, capsys, tmp_path, monkeypatch
+):
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "bad.json").write_text('{"format": "swarmmap-run/2"')
+    assert main(argv) == 2
+    captured = capsys.readouterr()
+    assert captured.out == ""
+    err = captured.err.strip()
+    assert "\n" not in err, err
+    assert needle in err

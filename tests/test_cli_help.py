@@ -38,8 +38,9 @@ MARKUP = ("`", "DESIGN.md", "STYLE.md", "issue ")
 ROLE = re.compile(r":[a-z]+:")
 # a path the help names: a file with its extension, or a folder with its final slash
 PATH = re.compile(r"[\w./-]+\.(?:md|rst|yaml|yml|py|json|csv|toml|txt)\b|[\w./-]+/(?=[\s;,)]|$)")
-# what the help names that is not a file of the repository: the files a command writes
-WRITTEN = {"run.json", "run.png", "run.gif"}
+# what the help names that is not a file of the repository: the files a command writes, and
+# what the pipeline writes under results/
+WRITTEN = {"run.json", "run.png", "run.gif", "again.json", "rerun.json"}
 
 
 def _check_plain(text: str) -> None:
@@ -47,6 +48,8 @@ def _check_plain(text: str) -> None:
         assert markup not in text, markup
     assert not ROLE.search(text), ROLE.search(text)
     for path in set(PATH.findall(text)) - WRITTEN:
+        if path.startswith("results/"):
+            continue
         assert (ROOT / path).exists(), f"the help names {path}, which the repository lacks"
 
 

@@ -337,9 +337,9 @@ def test_rerun_command_reproduces_a_result_alone(baseline, tmp_path, monkeypatch
         )
         assert done.returncode == 0, done.stderr
         assert out.read_bytes() == path.read_bytes()
-    # printed by a module command too, from the file alone
+    # printed by swarmmap rerun too, from the file alone
     shown = subprocess.run(
-        [sys.executable, "-m", "swarmmap.run.experiment", "rerun", str(single), config],
+        [sys.executable, "-m", "swarmmap", "rerun", str(single), config],
         cwd=base,
         capture_output=True,
         text=True,

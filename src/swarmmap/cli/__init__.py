@@ -18,7 +18,7 @@ from swarmmap.errors import SwarmmapError
 
 __all__ = ["main"]
 
-COMMANDS = ("run", "model", "view")
+COMMANDS = ("run", "model", "view", "rerun")
 
 EPILOG = """\
 examples:

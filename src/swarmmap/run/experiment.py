@@ -13,7 +13,6 @@ import hashlib
 import json
 import math
 import shlex
-import sys
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import asdict, dataclass, field, replace
@@ -24,7 +23,7 @@ import numpy as np
 
 from swarmmap import readings
 from swarmmap._version import version
-from swarmmap.errors import ConfigError, SwarmmapError
+from swarmmap.errors import ConfigError
 from swarmmap.run import backends
 from swarmmap.run.io import open_atomic
 from swarmmap.run.scenario import Scenario, Streams
@@ -404,29 +403,3 @@ def rerun_command(
     if config_path is not None:
         args += ["--config", str(config_path)]
     return shlex.join([*args, "--out", out])
-
-
-def _main(argv: list[str]) -> int:
-    """``python -m swarmmap.run.experiment rerun RESULT [CONFIG]``: print the rerun command."""
-    from swarmmap.run.results import read_result
-
-    if not 2 <= len(argv) <= 3 or argv[0] != "rerun":
-        print("usage: python -m swarmmap.run.experiment rerun RESULT [CONFIG]", file=sys.stderr)
-        return 2
-    try:
-        result = read_result(argv[1])
-        print(rerun_command(result, argv[2] if len(argv) == 3 else None))
-    except SwarmmapError as exc:
-        print(f"swarmmap.run.experiment: error: {exc}", file=sys.stderr)
-        return 2
-    if result["version"] != version():
-        print(
-            f"swarmmap.run.experiment: note: the result was made by swarmmap {result['version']}, "
-            f"this is {version()}: the bytes may differ",
-            file=sys.stderr,
-        )
-    return 0
-
-
-if __name__ == "__main__":
-    sys.exit(_main(sys.argv[1:]))
