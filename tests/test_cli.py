@@ -70,13 +70,21 @@ def test_rerun_prints_the_command_that_writes_the_same_bytes(capsys, tmp_path, m
 
 @pytest.mark.parametrize(
     ("argv", "needle"),
-    [(["rerun", "missing.json"], "RESULT"), (["rerun", "bad.json"], "bad.json")],
+    [
+        (["rerun", "missing.json"], "RESULT"),
+        (["rerun", "bad.json"], "bad.json"),
+        # not the config the result records (its overrides are not the defaults')
+        (["rerun", "first.json", "changed.yaml"], "CONFIG: 'changed.yaml'"),
+    ],
 )
 def test_rerun_refuses_a_missing_or_corrupt_result_in_one_line(
     argv, needle, capsys, tmp_path, monkeypatch
 ):
     monkeypatch.chdir(tmp_path)
     (tmp_path / "bad.json").write_text('{"format": "swarmmap-run/2"')
+    assert main([*BASE, "--out", "first.json"]) == 0
+    (tmp_path / "changed.yaml").write_text("model:\n  p_s_scale: 1.5\n")
+    capsys.readouterr()
     assert main(argv) == 2
     captured = capsys.readouterr()
     assert captured.out == ""

@@ -59,7 +59,12 @@ def main(args: argparse.Namespace) -> int:
     if not Path(args.result).is_file():
         raise ConfigError("RESULT", args.result, "a result file")
     result = read_result(args.result)
-    print(rerun_command(result, args.config, out=args.out))
+    try:
+        command = rerun_command(result, args.config, out=args.out)
+    except ConfigError as exc:  # named as this command's argument, not the printed command's
+        field = "CONFIG" if exc.field == "--config" else exc.field
+        raise ConfigError(field, exc.value, exc.allowed) from None
+    print(command)
     if result["version"] != version():
         print(
             f"swarmmap rerun: note: the result was made by swarmmap {result['version']}, "
