@@ -186,32 +186,11 @@ def mc(args) -> None:
             n_obj,
             runs,
             np.random.default_rng(1),
+            relayed=zones.relayed,
         )
         se = steps.std() / np.sqrt(runs)
         gap = (model - steps.mean()) / steps.mean()
         print(f"| {n} | {n_obj} | {model:.1f} | {steps.mean():.1f} ± {se:.1f} | {gap:+.0%} |")
-        if n_obj > 1:  # the same process with the variant's fixed bar instead of H
-            weights, settled, _ = sim.static_chains(proc)
-            theta = sim.static_threshold(weights @ settled, n_obj)
-            fixed = mc_simulated_local(
-                s,
-                f,
-                zones.accept[:, sim.S_STATE],
-                zones.accept[:, sim.F_STATE],
-                float(zones.meet[0, sim.S_STATE]),
-                pr.p_db,
-                n,
-                n_obj,
-                runs,
-                np.random.default_rng(1),
-                theta=theta,
-            )
-            se = fixed.std() / np.sqrt(runs)
-            gap = (model - fixed.mean()) / fixed.mean()
-            print(
-                f"| {n} | {n_obj} | {model:.1f} | bar {theta:.1f} instead of H: "
-                f"{fixed.mean():.1f} ± {se:.1f} | {gap:+.0%} |"
-            )
 
 
 if __name__ == "__main__":

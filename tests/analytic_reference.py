@@ -216,17 +216,18 @@ def mc_simulated_local(
     replicas: int,
     rng: np.random.Generator,
     max_steps: int = 200_000,
-    theta: float | None = None,
+    relayed: float = 0.0,
 ) -> np.ndarray:
     """Learning times [steps] of the process the ``simulated`` variant assumes (local), step
     by step with exact weights: per (robot, object zone) a state N / S (a sighting, w = 99) /
     F (a crossing without detection, w = 1; from N only if the robot's copy has w > 0), met
     with P_db (a sighting: ``meet_s``, the first of its knowers), the delivery taken with
-    probability ``accept`` (its tau newer) and averaged into the database, w = (w + v)/2,
-    robot after robot; the robot then copies the database (state N). Objects sit in distinct
+    probability ``accept`` (its tau newer; always while the database has w = 0) and averaged
+    into the database, w = (w + v)/2, robot after robot (a sighting delivered by a robot it
+    was told to, with probability ``relayed``: v = (w + 99)/2, that robot's copy being the
+    database's weight); the robot then copies the database (state N). Objects sit in distinct
     zones drawn uniformly among the given ones. Learned: every object's w > max(H, 1), H the
-    threshold of section 2.3 over the database's positive weights (``theta``: a fixed bar
-    instead, to measure that approximation of the variant alone)."""
+    threshold of section 2.3 over the database's positive weights."""
     n_zones = len(s_zone)
     pick = np.argsort(rng.random((replicas, n_zones)), axis=1)[:, :n_objects]
     s, f = s_zone[pick][:, None, :], f_zone[pick][:, None, :]
@@ -247,10 +248,14 @@ def mc_simulated_local(
         state[forget] = 2
         p_meet = np.where(state == 1, meet_s, p_db)
         meets = rng.random(state.shape) < p_meet
-        taken = meets & (state != 0) & (rng.random(state.shape) < np.where(state == 1, a_s, a_f))
+        odds = rng.random(state.shape) < np.where(state == 1, a_s, a_f)
+        relay = rng.random(state.shape) < relayed if relayed else np.zeros(state.shape, bool)
         for i in range(n_robots):
-            tk = taken[:, i]
-            w = np.where(tk, (w + value[state[:, i].clip(1)]) / 2.0, w)
+            # rule 3 refuses only a tau older than the database's: none while it has w = 0
+            tk = meets[:, i] & (state[:, i] != 0) & (odds[:, i] | (w == 0))
+            v = value[state[:, i].clip(1)]
+            v = np.where(relay[:, i] & (state[:, i] == 1), (w + v) / 2.0, v)
+            w = np.where(tk, (w + v) / 2.0, w)
             m = meets[:, i]
             state[:, i][m] = 0
             copy_pos[:, i] = np.where(m, w > 0, copy_pos[:, i])
@@ -259,9 +264,7 @@ def mc_simulated_local(
         hi = np.where(pos, w, -np.inf).max(1)
         lo = np.where(pos, w, np.inf).min(1)
         mean = np.where(count > 0, np.where(pos, w, 0).sum(1) / np.maximum(count, 1), 0)
-        bar = (
-            np.maximum(((hi - lo) / 2 + mean) / 2, 1.0) if theta is None else np.full(len(w), theta)
-        )
+        bar = np.maximum(((hi - lo) / 2 + mean) / 2, 1.0)
         learned = alive & (count == n_objects) & (w > bar[:, None]).all(1)
         done[learned] = t
     return done

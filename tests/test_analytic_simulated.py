@@ -10,6 +10,7 @@ import pytest
 
 from analytic_reference import mc_simulated_global, mc_simulated_local
 from swarmmap.analytic import VARIANTS, learning_time, model_result
+from swarmmap.analytic import known_at_once as kao
 from swarmmap.analytic import simulated as sim
 from swarmmap.config import load_config
 from swarmmap.errors import ConfigError
@@ -77,14 +78,82 @@ def test_averaging_maps_preserve_mass_and_mean():
     assert np.allclose(a @ sim.GRID, (sim.GRID + 99.0) / 2.0)
 
 
-def test_static_threshold_is_the_bar_beside_zones_at_their_mean_known_weight():
-    p = np.zeros(len(sim.GRID))
-    p[99] = 1.0  # every zone at 99: theta = 99 (3 N - 2) / (5 N - 2)
-    assert sim.static_threshold(p, 4) == pytest.approx(99 * 10 / 18)
-    assert sim.static_threshold(p, 1) == 1.0
-    # zones at 50 and 99: w_bar = 89.2 gives a bar of 49.6, below 50, so both count
-    p[50], p[99] = 0.2, 0.8
-    assert sim.static_threshold(p, 4) == pytest.approx((0.2 * 50 + 0.8 * 99) * 10 / 18)
+def test_weight_levels_split_one_sighting_told_first_hand_from_one_relayed():
+    w = np.array([0.0, 1.0, 24.0, 25.0, 37.0, 38.0, 49.0, 50.0, 59.0, 60.0, 99.0])
+    assert kao.weight_levels(w).tolist() == [0, 0, 1, 1, 1, 2, 2, 2, 2, 3, 3]
+
+
+@pytest.mark.parametrize("n", [1, 2, 4, 6])
+def test_all_known_is_section_2_3s_rule_on_the_levels_means(n):
+    """Every count state against the memory's own threshold H (swarmmap.world.memory) on the
+    weights it stands for: each zone at its level's mean."""
+    from swarmmap.world.memory import threshold
+
+    means = np.array([0.5, 24.75, 49.5, 88.0])
+    got = kao.all_known(n, means)
+    for state, known in zip(kao.level_counts(n), got, strict=True):
+        w = np.repeat(means, state)
+        bar = threshold(w.tolist())
+        expect = state[0] == 0 and bar is not None and bool(np.all(w > max(bar, 1.0)))
+        assert known == expect, (state, w)
+
+
+@pytest.mark.parametrize("n", [1, 2, 3, 5])
+def test_the_count_kernel_lumps_independent_zones(n):
+    """The count chain's kernel against the product of n zones' kernels, summed over the
+    ordered targets of each count state."""
+    import itertools
+
+    rng = np.random.default_rng(3)
+    zone = rng.random((kao.N_LEVELS, kao.N_LEVELS))
+    zone /= zone.sum(axis=1, keepdims=True)
+    states = kao.level_counts(n)
+    index = {tuple(c): i for i, c in enumerate(states.tolist())}
+    brute = np.zeros((len(states), len(states)))
+    for i, c in enumerate(states):
+        levels = np.repeat(np.arange(kao.N_LEVELS), c)
+        for target in itertools.product(range(kao.N_LEVELS), repeat=n):
+            to = tuple(np.bincount(target, minlength=kao.N_LEVELS).tolist())
+            brute[i, index[to]] += np.prod(zone[levels, list(target)])
+    np.testing.assert_allclose(kao.count_kernel(zone, n), brute, atol=1e-15)
+
+
+def test_one_objects_first_passage_is_its_zones_exit_from_level_0():
+    zone = np.full((kao.N_LEVELS, kao.N_LEVELS), 0.05)
+    zone[np.diag_indices(kao.N_LEVELS)] = 0.85
+    means = np.tile([0.0, 24.75, 49.5, 90.0], (41, 1))
+    surv, x, q = kao.first_passage(np.repeat(zone[None], 40, axis=0), means, 1)
+    np.testing.assert_allclose(surv, 0.85 ** np.arange(41))
+    np.testing.assert_allclose(q, [[0.85]])
+
+
+def test_a_delivery_to_an_empty_zone_is_always_taken():
+    """Rule 3 refuses only a tau older than the database's, so while it has w = 0 every
+    delivery is taken; after, a share ``accept``."""
+    proc, _ = _process("local", "small", 5)
+    s, f = proc.occupied_rates()
+    zones = sim.occupied_zones(proc, s, f)
+    assert np.all(zones.accept[:, sim.S_STATE] < 1.0)
+    robot = np.full((len(s), 2, sim.N_ROBOT_STATES), 1.0 / sim.N_ROBOT_STATES)
+    per = zones._deliveries(robot) * zones.sub / zones.n_robots / robot.transpose(0, 2, 1)
+    np.testing.assert_allclose(per[:, 1:, 0], zones.meet[:, 1:])
+    np.testing.assert_allclose(per[:, 1:, 1], zones.meet[:, 1:] * zones.accept[:, 1:])
+
+
+def test_a_relayed_sighting_reaches_the_database_averaged_once_more():
+    """The knowers beside the sighter heard its (z, 99) through rule 3, w' = (w + 99) / 2:
+    one of them delivers first with (k - 1) / k, leaving the database at (w + w') / 2."""
+    one, _ = _process("local", "small", 1)
+    assert sim.occupied_zones(one, *one.occupied_rates()).relayed == 0.0
+    proc, _ = _process("local", "small", 5)
+    zones = sim.occupied_zones(proc, *proc.occupied_rates())
+    k_bar = 1.0 + 4 * proc.hearing()
+    assert zones.relayed == pytest.approx(1.0 - 1.0 / k_bar)
+    told = zones.maps[sim.S_STATE]
+    np.testing.assert_allclose(told.sum(axis=1), 1.0)
+    first, relay = (sim.GRID + 99.0) / 2.0, (3.0 * sim.GRID + 99.0) / 4.0
+    expect = np.clip((1.0 - zones.relayed) * first + zones.relayed * relay, 0.0, 99.0)
+    np.testing.assert_allclose(told @ sim.GRID, expect, atol=1e-9)
 
 
 def test_the_variant_is_wired_through_model_result_and_refused_by_learning_time():
@@ -101,8 +170,7 @@ def test_the_variant_is_wired_through_model_result_and_refused_by_learning_time(
 def test_the_position_error_lowers_the_sightings_and_forgets_occupied_zones():
     """event.wrong_zone q and event.spot_miss m (spot forgetting) enter the occupied zones'
     rates as s (1 - q) and f = cross (1 - see) m; fewer sightings make the local learning
-    slower. (A spot miss need not: through the bar for H the variant's response to much
-    forgetting is not the event backend's, docs/model.md, section 11.)"""
+    slower."""
     spot = load_config(overrides=["event.forgetting=spot"])
     base, _ = _process("local", "small", 3, config=spot)
     s0, f0 = base.occupied_rates()
@@ -146,12 +214,16 @@ def test_a_shorter_jamming_window_speeds_global_learning_with_several_robots():
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("n_robots", [2, 5])
-def test_one_object_learning_time_matches_its_process(n_robots):
-    """With one object the threshold is w > 1 and the count chain is the zone itself: the
-    weight chain (first-order kernel, the grid, copies taken at the database's weight) against
-    the step-by-step Monte Carlo of the same process, 2000 runs, within 3 standard errors."""
-    proc, pr = _process("local", "small", n_robots, 1)
+@pytest.mark.parametrize(
+    ("n_robots", "n_objects", "runs"), [(2, 1, 2000), (5, 1, 2000), (3, 4, 1000)]
+)
+def test_the_learning_time_matches_its_process(n_robots, n_objects, runs):
+    """The variant against the step-by-step Monte Carlo of the process it assumes, with the
+    exact threshold H over the objects' weights, within 3 standard errors. One object: H is
+    w > 1 and the count chain the zone itself (the first-order kernel, the grid, copies taken
+    at the database's weight); four: the weights lumped into levels (:mod:`.known_at_once`).
+    docs/model.md, section 11, has the other points and their errors."""
+    proc, pr = _process("local", "small", n_robots, n_objects)
     s, f = proc.occupied_rates()
     zones = sim.occupied_zones(proc, s, f)
     model = sim.simulated_learning_time(proc).mean_steps
@@ -163,9 +235,10 @@ def test_one_object_learning_time_matches_its_process(n_robots):
         float(zones.meet[0, sim.S_STATE]),
         pr.p_db,
         n_robots,
-        1,
-        2000,
+        n_objects,
+        runs,
         np.random.default_rng(7),
+        relayed=zones.relayed,
     )
     assert (steps > 0).all()
     se = steps.std(ddof=1) / math.sqrt(steps.size)

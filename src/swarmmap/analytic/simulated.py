@@ -53,9 +53,16 @@ from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
-from scipy.stats import binom
 
 from swarmmap.analytic.distribution import LearningTime, Tail
+from swarmmap.analytic.known_at_once import (
+    SEEN,
+    STALE,
+    first_passage,
+    level_means,
+    weight_levels,
+    zone_kernels,
+)
 from swarmmap.errors import ConfigError, SwarmmapError
 from swarmmap.world.geometry import Arena, Primitives
 
@@ -66,19 +73,16 @@ __all__ = [
     "Process",
     "acceptance",
     "collision_fraction",
-    "count_chain_survival",
     "dynamic_threshold",
     "local_robot_chain",
     "process_from_config",
     "simulated_dynamic_model",
     "simulated_learning_time",
-    "static_threshold",
     "zone_probabilities",
 ]
 
 FloatArray = NDArray[Any]
 
-SEEN, STALE = 99.0, 1.0
 MAX_GLOBAL_ROBOTS = 12
 GRID = np.arange(0.0, 100.0)  # weights 0, 1, ..., 99: 0, STALE, SEEN and (1 + 99)/2 exactly
 _SETTLED = 1e-13  # a distribution this close (L1) to the step before has settled
@@ -289,13 +293,26 @@ class LocalZones:
     robots' step ``e0`` (copy w = 0) and ``ep`` (copy w > 0), (K, X, X), and the probability
     ``meet`` (K, X) that a robot in state x meets the database (and resets to N), and the
     probability ``accept`` (K, X) that the database takes what it delivers (its tau is newer:
-    :func:`acceptance`)."""
+    :func:`acceptance`); ``relayed`` the share of sightings that reach the database through a
+    robot that was told them (:attr:`maps`)."""
 
     n_robots: int
     e0: FloatArray
     ep: FloatArray
     meet: FloatArray
     accept: FloatArray
+    relayed: float = 0.0
+
+    @cached_property
+    def maps(self) -> FloatArray:
+        """The database's averaging maps (X, G, G) by what a robot delivers: nothing (N), a
+        sighting (S) and a crossing without detection (F, w = 1). A sighting told to another
+        robot reaches it averaged with that robot's copy, taken at the database's weight w
+        (rule 3: (w + 99) / 2), so a relayed sighting leaves the database at
+        (w + (w + 99) / 2) / 2; told at first hand, at (w + 99) / 2."""
+        relay = _average_with((GRID + SEEN) / 2.0)
+        told = (1.0 - self.relayed) * _MAPS[S_STATE] + self.relayed * relay
+        return np.stack([_MAPS[N_STATE], told, _MAPS[F_STATE]])
 
     @property
     def sub(self) -> int:
@@ -326,8 +343,10 @@ class LocalZones:
         return out
 
     def _deliveries(self, robot: FloatArray) -> FloatArray:
-        """Per sub-step, P(a delivery of state x) (K, X, 2), for w = 0 (0) and w > 0 (1)."""
-        taken = robot * (self.meet * self.accept)[:, None, :]
+        """Per sub-step, P(a delivery of state x) (K, X, 2), for w = 0 (0) and w > 0 (1). While
+        the database has nothing of the zone (w = 0) no newer event can have reached it, so
+        every delivery is taken; after, with ``accept``."""
+        taken = robot * np.stack([self.meet, self.meet * self.accept], axis=1)
         r_del = self.n_robots / self.sub * np.transpose(taken, (0, 2, 1))
         r_del[:, N_STATE] = 0.0
         return r_del
@@ -337,9 +356,10 @@ class LocalZones:
         mass that receives nothing."""
         r_del = self._deliveries(robot)  # (K, X, 2)
         by_w = np.where(np.arange(len(GRID)) == 0, r_del[:, :, None, 0], r_del[:, :, None, 1])
-        moved = (p * by_w[:, None, S_STATE]) @ _MAPS[S_STATE] + (
-            p * by_w[:, None, F_STATE]
-        ) @ _MAPS[F_STATE]
+        maps = self.maps
+        moved = (p * by_w[:, None, S_STATE]) @ maps[S_STATE] + (p * by_w[:, None, F_STATE]) @ maps[
+            F_STATE
+        ]
         return moved + p * (1.0 - by_w[:, 1:].sum(axis=1))[:, None, :]
 
     def kernel(self, robot: FloatArray, whole: bool = True) -> FloatArray:
@@ -347,7 +367,7 @@ class LocalZones:
         robots' marginals (first order: at most one delivery a sub-step, N_r meet r(x) / sub
         for state x)."""
         sub = self.sub
-        maps = _MAPS
+        maps = self.maps
         r_del = self._deliveries(robot)
         n_k, g = r_del.shape[0], len(GRID)
         k = np.zeros((n_k, g, g))
@@ -385,25 +405,54 @@ _MAPS = np.stack([np.eye(len(GRID))] + [_average_with(v) for v in ROBOT_VALUES[1
 
 @dataclass(frozen=True, eq=False)
 class Transient:
-    """Per step t and kind k: P(known) ``pk``, P(known at t+1 and not at t) ``rise`` and
-    P(known at t and at t+1) ``stay``; ``end`` the weights at the last step (settled after)."""
+    """Per step t and kind k, the weights lumped into levels (an int per state): P(level l)
+    ``occ`` (T, K, L), P(level i at t and j at t + 1) ``flux`` (T, K, L, L) and E[w; level l]
+    ``wsum`` (T, K, L); ``end`` the weights at the last step (settled after). With the two
+    levels of a known mask (1: known) ``pk``, ``rise`` and ``stay`` are P(known), P(known at
+    t + 1 and not at t) and P(known at t and at t + 1)."""
 
-    pk: FloatArray
-    rise: FloatArray
-    stay: FloatArray
+    occ: FloatArray
+    flux: FloatArray
+    wsum: FloatArray
     end: FloatArray
-    mean: FloatArray  # E[w] per step and kind
+
+    @property
+    def pk(self) -> FloatArray:
+        return self.occ[:, :, 1]
+
+    @property
+    def rise(self) -> FloatArray:
+        return self.flux[:, :, 0, 1]
+
+    @property
+    def stay(self) -> FloatArray:
+        return self.flux[:, :, 1, 1]
+
+    @property
+    def mean(self) -> FloatArray:
+        """E[w] per step and kind."""
+        return self.wsum.sum(axis=2)
 
 
-def _sparse_maps() -> tuple[NDArray[np.int64], FloatArray]:
-    """The averaging maps of S and F as (lower grid index, share of the upper one) per row."""
-    lo = np.zeros((N_ROBOT_STATES, len(GRID)), dtype=np.int64)
-    frac = np.zeros((N_ROBOT_STATES, len(GRID)))
-    for x in (S_STATE, F_STATE):
-        target = np.clip((GRID + ROBOT_VALUES[x]) / 2.0, GRID[0], GRID[-1])
-        lo[x] = np.minimum(np.floor(target).astype(np.int64), len(GRID) - 2)
-        frac[x] = target - GRID[lo[x]]
-    return lo, frac
+def _levels(known: NDArray[np.bool_] | NDArray[np.int64]) -> tuple[NDArray[np.int64], int]:
+    """A state's level (a known mask is the two levels 0 / 1) and the number of levels."""
+    given = np.asarray(known)
+    lev = given.astype(np.int64)
+    return lev, 2 if given.dtype == bool else int(lev.max(initial=0)) + 1
+
+
+def _sparse_maps(maps: FloatArray) -> tuple[NDArray[np.int64], FloatArray]:
+    """Averaging maps (X, G, G) as the columns and values of each row's non-zeros (X, G, W),
+    padded with zeros: the compiled loop's form."""
+    width = int((maps > 0).sum(axis=2).max())
+    idx = np.zeros((*maps.shape[:2], width), dtype=np.int64)
+    val = np.zeros((*maps.shape[:2], width))
+    for x in range(maps.shape[0]):
+        for h in range(maps.shape[1]):
+            cols = np.flatnonzero(maps[x, h])
+            idx[x, h, : len(cols)] = cols
+            val[x, h, : len(cols)] = maps[x, h, cols]
+    return idx, val
 
 
 def _robots_phase_kernel():
@@ -413,20 +462,19 @@ def _robots_phase_kernel():
     import numba
 
     @numba.njit(cache=True)
-    def run(e0, ep, meet, accept, n_robots, sub, p0, r0, kn, grid, lo, frac, max_steps, tol):
+    def run(e0, ep, meet, accept, n_robots, sub, p0, r0, lev, n_lev, grid, idx, val, steps, tol):
         n_k, g = p0.shape
         x_n = e0.shape[1]
         cur = p0.copy()
         robot = r0.copy()
-        pk = np.zeros((max_steps, n_k))
-        rise = np.zeros((max_steps, n_k))
-        stay = np.zeros((max_steps, n_k))
-        mean = np.zeros((max_steps, n_k))
-        split = np.zeros((n_k, 2, g))
-        new = np.zeros((n_k, 2, g))
+        occ = np.zeros((steps, n_k, n_lev))
+        flux = np.zeros((steps, n_k, n_lev, n_lev))
+        wsum = np.zeros((steps, n_k, n_lev))
+        split = np.zeros((n_k, n_lev, g))
+        new = np.zeros((n_k, n_lev, g))
         nxt_r = np.zeros_like(robot)
         after = np.zeros(x_n)
-        for t in range(max_steps):
+        for t in range(steps):
             # robots: meetings reset to N, then one step of their entry
             diff = 0.0
             for k in range(n_k):
@@ -445,18 +493,21 @@ def _robots_phase_kernel():
                         diff += abs(acc - robot[k, c, y])
             robot[:, :, :] = nxt_r
             if diff < tol:
-                return pk[:t], rise[:t], stay[:t], mean[:t], cur, robot, t
+                return occ[:t], flux[:t], wsum[:t], cur, robot, t
+            split[:, :, :] = 0.0
             for k in range(n_k):
                 for h in range(g):
-                    split[k, 0, h] = cur[k, h] * kn[h]
-                    split[k, 1, h] = cur[k, h] * (1.0 - kn[h])
+                    split[k, lev[h], h] = cur[k, h]
             for _ in range(sub):
                 new[:, :, :] = 0.0
                 for k in range(n_k):
                     for col in range(2):
-                        r_s = n_robots / sub * robot[k, col, 1] * meet[k, 1] * accept[k, 1]
-                        r_f = n_robots / sub * robot[k, col, 2] * meet[k, 2] * accept[k, 2]
-                        for a in range(2):
+                        # at w = 0 (col 0) nothing newer reached the database: all taken
+                        a_s = accept[k, 1] if col else 1.0
+                        a_f = accept[k, 2] if col else 1.0
+                        r_s = n_robots / sub * robot[k, col, 1] * meet[k, 1] * a_s
+                        r_f = n_robots / sub * robot[k, col, 2] * meet[k, 2] * a_f
+                        for a in range(n_lev):
                             for h in range(g):
                                 if (h == 0) != (col == 0):
                                     continue
@@ -464,23 +515,20 @@ def _robots_phase_kernel():
                                 if q == 0.0:
                                     continue
                                 new[k, a, h] += q * (1.0 - r_s - r_f)
-                                m = q * r_s
-                                new[k, a, lo[1, h]] += m * (1.0 - frac[1, h])
-                                new[k, a, lo[1, h] + 1] += m * frac[1, h]
-                                m = q * r_f
-                                new[k, a, lo[2, h]] += m * (1.0 - frac[2, h])
-                                new[k, a, lo[2, h] + 1] += m * frac[2, h]
+                                for e in range(idx.shape[2]):
+                                    new[k, a, idx[1, h, e]] += q * r_s * val[1, h, e]
+                                    new[k, a, idx[2, h, e]] += q * r_f * val[2, h, e]
                 split[:, :, :] = new
             for k in range(n_k):
-                a_pk = a_st = a_ri = a_m = 0.0
                 for h in range(g):
-                    a_pk += cur[k, h] * kn[h]
-                    a_m += cur[k, h] * grid[h]
-                    a_st += split[k, 0, h] * kn[h]
-                    a_ri += split[k, 1, h] * kn[h]
-                    cur[k, h] = split[k, 0, h] + split[k, 1, h]
-                pk[t, k], stay[t, k], rise[t, k], mean[t, k] = a_pk, a_st, a_ri, a_m
-        return pk, rise, stay, mean, cur, robot, -1
+                    occ[t, k, lev[h]] += cur[k, h]
+                    wsum[t, k, lev[h]] += cur[k, h] * grid[h]
+                    total = 0.0
+                    for a in range(n_lev):
+                        flux[t, k, a, lev[h]] += split[k, a, h]
+                        total += split[k, a, h]
+                    cur[k, h] = total
+        return occ, flux, wsum, cur, robot, -1
 
     return run
 
@@ -492,21 +540,22 @@ def transient(
     zones: LocalZones,
     p0: FloatArray,
     r0: FloatArray,
-    known: NDArray[np.bool_],
+    known: NDArray[np.bool_] | NDArray[np.int64],
     max_steps: int = 1 << 20,
 ) -> Transient:
     """Step the weights of every kind from p0 (K, G), robots from r0 (K, 2, X), until the
     robots have settled (compiled, :func:`_robots_phase_kernel`), then under the constant
-    kernel until the weights are within 1e-9 (L1) of the step before (:func:`_fixed_phase`)."""
+    kernel until the weights are within 1e-9 (L1) of the step before (:func:`_fixed_phase`);
+    lumped by ``known``, a mask or each weight's level (:class:`Transient`)."""
     if "robots" not in _COMPILED:
         _COMPILED["robots"] = _robots_phase_kernel()
-    kn = known.astype(float)
-    lo, frac = _sparse_maps()
+    lev, n_lev = _levels(known)
+    idx, val = _sparse_maps(zones.maps)
     # every step resets a robot's entry with at least the smallest meeting probability, so
     # its marginals settle to 1e-13 within log(1e-15) / log(1 - m) steps
     bound = math.ceil(math.log(1e-15) / math.log1p(-float(np.min(zones.meet)))) + 16
     max_steps = min(max_steps, bound)
-    pk, rise, stay, mean, cur, robot, steps = _COMPILED["robots"](
+    occ, flux, wsum, cur, robot, steps = _COMPILED["robots"](
         zones.e0,
         zones.ep,
         zones.meet,
@@ -515,10 +564,11 @@ def transient(
         zones.sub,
         np.array(p0, dtype=float),
         np.array(r0, dtype=float),
-        kn,
+        lev,
+        n_lev,
         GRID,
-        lo,
-        frac,
+        idx,
+        val,
         max_steps,
         _SETTLED,
     )
@@ -526,39 +576,11 @@ def transient(
         raise SwarmmapError(
             f"the simulated variant: the robots' entries have not settled in {max_steps} steps"
         )
-    fixed = zones.kernel(robot)
-    split = np.stack([cur * kn, cur * (1.0 - kn)], axis=1) @ fixed
-    head = Transient(
-        np.concatenate([pk, (cur @ kn)[None]]),
-        np.concatenate([rise, (split[:, 1] @ kn)[None]]),
-        np.concatenate([stay, (split[:, 0] @ kn)[None]]),
-        cur,
-        np.concatenate([mean, (cur @ GRID)[None]]),
-    )
-    cur = split[:, 0] + split[:, 1]
-    return _fixed_phase(fixed, cur, kn, GRID, head)
+    head = Transient(occ, flux, wsum, cur)
+    return _fixed_phase(zones.kernel(robot), cur, lev, n_lev, GRID, head)
 
 
 # -- the threshold H --------------------------------------------------------------------------
-
-
-def static_threshold(p_stationary: FloatArray, n_objects: int) -> float:
-    """theta for the static runs: the bar a zone must clear to be known when the other N_s - 1
-    sit at their mean known weight w_bar = E[w | w > theta] (stationary): with M = w_bar and
-    m = theta, theta = H gives theta = w_bar (3 N_s - 2) / (5 N_s - 2), a fixed point in
-    theta. One object: H = w / 2, so known iff w > 1."""
-    if n_objects <= 1:
-        return STALE
-    theta = 0.5 * SEEN
-    for _ in range(100):
-        above = theta < GRID
-        mass = float(p_stationary[above].sum())
-        w_bar = float(p_stationary[above] @ GRID[above]) / mass if mass > 0 else SEEN
-        new = max(STALE, w_bar * (3 * n_objects - 2) / (5 * n_objects - 2))
-        if abs(new - theta) < 1e-9:
-            break
-        theta = new
-    return theta
 
 
 def dynamic_threshold(mean_positive: float, top: float = SEEN) -> float:
@@ -574,40 +596,7 @@ def expected_max(p: FloatArray, n: int) -> float:
     return float(GRID @ (cdf**n - below**n))
 
 
-# -- every object known at once: the lumped count chain ----------------------------------------
-
-
-def _count_matrices(on: FloatArray, off: FloatArray, n: int) -> FloatArray:
-    """M[t, k, k']: j of the k known zones drop (off[t]), i of the n - k others rise (on[t])."""
-    t = len(on)
-    m = np.zeros((t, n + 1, n + 1))
-    for k in range(n):
-        drop = binom.pmf(np.arange(k + 1)[None, :], k, off[:, None])  # (t, k+1)
-        rise = binom.pmf(np.arange(n - k + 1)[None, :], n - k, on[:, None])  # (t, n-k+1)
-        for j in range(k + 1):
-            m[:, k, k - j : k - j + n - k + 1] += drop[:, j : j + 1] * rise
-    m[:, n, n] = 1.0
-    return m
-
-
-def count_chain_survival(
-    on: FloatArray, off: FloatArray, n_objects: int
-) -> tuple[FloatArray, FloatArray, FloatArray]:
-    """The first passage to "every one of N_s zones known": each zone's known indicator flips
-    with on[t] / off[t] at step t, independently; the last rates hold for ever after.
-
-    Returns S(T) for T = 0..len(on), the occupation x of the counts 0..N_s-1 at the end, and
-    the homogeneous chain q among them (its spectral radius is the tail's ratio).
-    """
-    n = n_objects
-    m = _count_matrices(np.asarray(on, float), np.asarray(off, float), n)
-    x = np.zeros(n + 1)
-    x[0] = 1.0
-    surv = np.ones(len(on) + 1)
-    for t in range(len(on)):
-        x = x @ m[t]
-        surv[t + 1] = 1.0 - x[n]
-    return surv, x[:n], m[-1][:n, :n]
+# -- every object known at once: the tail of the count chain ---------------------------------
 
 
 def _tail(x: FloatArray, q: FloatArray, steps: int) -> FloatArray:
@@ -625,56 +614,54 @@ _BLOCK = 32
 
 
 def _fixed_phase(
-    kernel: FloatArray, p: FloatArray, kn: FloatArray, weights: FloatArray, head: Transient
+    kernel: FloatArray,
+    p: FloatArray,
+    lev: NDArray[np.int64],
+    n_lev: int,
+    weights: FloatArray,
+    head: Transient,
 ) -> Transient:
-    """Continue a transient under a constant kernel (K, S, S) until the distribution is within
-    1e-9 (L1) of the one a block before. In blocks of B steps: every functional needed is
-    p_t u for four vectors u, and p_(mB + tau) u = (p K^(mB)) (K^tau u), so the steps cost B
-    products on the u side once and one product by K^B per block."""
-    kk = np.einsum("ksh,h->ks", kernel, kn)  # P(known next | state)
-    shape = kk.shape
-    u = np.stack(
-        [np.broadcast_to(kn, shape), kn * kk, (1.0 - kn) * kk, np.broadcast_to(weights, shape)],
+    """Continue a transient under a constant kernel (K, S, S) from p, lumped by the states'
+    levels, until the distribution is within 1e-9 (L1) of the one a block before. In blocks
+    of B steps: every functional needed is p_t u (for occ, flux and wsum), and
+    p_(mB + tau) u = (p K^(mB)) (K^tau u), so the steps cost B products on the u side once and
+    one product by K^B per block."""
+    ind = (lev[None, :] == np.arange(n_lev)[:, None]).astype(float)  # (L, S)
+    nxt = np.einsum("ksh,lh->kls", kernel, ind)  # P(level l next | state)
+    shape = (kernel.shape[0], kernel.shape[1])
+    u = np.concatenate(
+        [
+            np.broadcast_to(ind.T[None], (*shape, n_lev)),
+            (ind[None, :, None, :] * nxt[:, None, :, :])
+            .reshape(shape[0], -1, shape[1])
+            .transpose(0, 2, 1),
+            np.broadcast_to((ind * weights).T[None], (*shape, n_lev)),
+        ],
         axis=2,
-    )  # (K, S, 4)
+    )  # (K, S, L + L^2 + L)
     cols = [u]
     for _ in range(_BLOCK - 1):
         cols.append(kernel @ cols[-1])
-    cols_a = np.stack(cols)  # (B, K, S, 4)
+    cols_a = np.stack(cols)  # (B, K, S, F)
     jump = np.linalg.matrix_power(kernel, _BLOCK)
     out = []
     cur = np.asarray(p, dtype=float)
     for _ in range((1 << 22) // _BLOCK):
         out.append((cur[None, :, None, :] @ cols_a)[:, :, 0, :])
-        nxt = (cur[:, None, :] @ jump)[:, 0, :]
-        done = np.abs(nxt - cur).sum() < 1e-9
-        cur = nxt
+        nxt_p = (cur[:, None, :] @ jump)[:, 0, :]
+        done = np.abs(nxt_p - cur).sum() < 1e-9
+        cur = nxt_p
         if done:
             break
-    f = np.concatenate(out)  # (T, K, 4)
+    f = np.concatenate(out)  # (T, K, F)
+    t, n_k = f.shape[0], f.shape[1]
+    ll = n_lev * n_lev
     return Transient(
-        np.concatenate([head.pk, f[:, :, 0]]),
-        np.concatenate([head.rise, f[:, :, 2]]),
-        np.concatenate([head.stay, f[:, :, 1]]),
+        np.concatenate([head.occ, f[:, :, :n_lev]]),
+        np.concatenate([head.flux, f[:, :, n_lev : n_lev + ll].reshape(t, n_k, n_lev, n_lev)]),
+        np.concatenate([head.wsum, f[:, :, n_lev + ll :]]),
         cur,
-        np.concatenate([head.mean, f[:, :, 3]]),
     )
-
-
-def lumped_rates(tr: Transient) -> tuple[FloatArray, FloatArray]:
-    """on[t, k] = P(known at t + 1 | not known at t), off[t, k] = P(not known at t + 1 |
-    known at t): the known indicator of a zone lumped into a two-state chain. Where the
-    conditioning state has (almost) no mass the rate is carried on from the last step that
-    had some (a zone that is known for good keeps the on-rate it had)."""
-
-    def ratio(num: FloatArray, den: FloatArray) -> FloatArray:
-        valid = den > 1e-12
-        raw = np.divide(num, den, out=np.zeros_like(den), where=valid)
-        steps = np.arange(len(den))[:, None] * np.ones((1, den.shape[1]), dtype=int)
-        last = np.maximum.accumulate(np.where(valid, steps, 0), axis=0)
-        return np.clip(np.take_along_axis(raw, last, axis=0), 0.0, 1.0)
-
-    return ratio(tr.rise, 1.0 - tr.pk), ratio(tr.pk - tr.stay, tr.pk)
 
 
 @dataclass(frozen=True, eq=False)
@@ -740,11 +727,17 @@ class GlobalZones:
                 add(j, eye, 1.0 - n * s - j * f)
         return out if sub == 1 else np.stack([np.linalg.matrix_power(m, sub) for m in out])
 
-    def run(self, p0: FloatArray, known: NDArray[np.bool_]) -> Transient:
-        kn = np.tile(known, self.n_robots + 1).astype(float)
-        empty = np.zeros((0, len(self.s)))
-        head = Transient(empty, empty, empty, p0, empty)
-        return _fixed_phase(self.kernel(), np.asarray(p0, float), kn, self.weights, head)
+    def run(self, p0: FloatArray, known: NDArray[np.bool_] | NDArray[np.int64]) -> Transient:
+        lev, n_lev = _levels(known)
+        n_k = len(self.s)
+        head = Transient(
+            np.zeros((0, n_k, n_lev)),
+            np.zeros((0, n_k, n_lev, n_lev)),
+            np.zeros((0, n_k, n_lev)),
+            p0,
+        )
+        states = np.tile(lev, self.n_robots + 1)
+        return _fixed_phase(self.kernel(), np.asarray(p0, float), states, n_lev, self.weights, head)
 
     def stationary(self) -> FloatArray:
         return stationary(self.kernel())
@@ -779,9 +772,8 @@ def global_zones(pr: Process, s: FloatArray, f: FloatArray, stale_beta: float = 
     return GlobalZones(pr.n_robots, s, f, quiet, tells)
 
 
-def static_chains(pr: Process) -> tuple[FloatArray, FloatArray, Any]:
-    """(zone-kind weights, stationary weight distributions (K, G), run(known) -> Transient)
-    of the occupied zones from nothing known."""
+def static_chains(pr: Process) -> tuple[FloatArray, Any]:
+    """(zone-kind shares, run(levels) -> Transient) of the occupied zones from nothing known."""
     s_z, f_z = pr.occupied_rates()
     kinds, counts = np.unique(np.stack([s_z, f_z]), axis=1, return_counts=True)
     n_k = kinds.shape[1]
@@ -789,44 +781,42 @@ def static_chains(pr: Process) -> tuple[FloatArray, FloatArray, Any]:
     g = len(GRID)
     if pr.comm == "local":
         zones = occupied_zones(pr, kinds[0], kinds[1])
-        settled = stationary(zones.kernel(zones.stationary_robots()))
         r0 = np.zeros((n_k, 2, N_ROBOT_STATES))
         r0[:, :, N_STATE] = 1.0
         p0 = np.zeros((n_k, g))
         p0[:, 0] = 1.0
-        return weights, settled, lambda known: transient(zones, p0, r0, known)
+        return weights, lambda levels: transient(zones, p0, r0, levels)
     gz = global_zones(pr, kinds[0], kinds[1])
-    full = gz.stationary()
-    settled = full.reshape(n_k, pr.n_robots + 1, g).sum(axis=1)
     p0 = np.zeros((n_k, (pr.n_robots + 1) * g))
     p0[:, 0] = 1.0
-    return weights, settled, lambda known: gz.run(p0, known)
+    return weights, lambda levels: gz.run(p0, levels)
 
 
 def simulated_learning_time(process: Process) -> LearningTime:
     """The learning time of the simulated process: the first step at which the database knows
-    every object's zone (module docstring; local or global)."""
+    every object's zone, H read off the zones' weight levels (:mod:`.known_at_once`; local or
+    global)."""
     pr = process
     n_s = pr.n_objects
     if n_s == 0:
         return LearningTime(pr.step_s, np.zeros(1), Tail("none"))
     # objects sit in uniformly drawn usable zones: the kinds weighted by their zones
-    weights, settled, run = static_chains(pr)
-    theta = static_threshold(weights @ settled, n_s)
-    on_k, off_k = lumped_rates(run(theta < GRID))
-    on, off = on_k @ weights, off_k @ weights
-    surv, x, q = count_chain_survival(on, off, n_s)
-    rho = float(max(abs(np.linalg.eigvals(q))))
+    weights, run = static_chains(pr)
+    tr = run(weight_levels(GRID))
+    zone = zone_kernels(tr.occ, tr.flux, weights)
+    surv, x, q = first_passage(zone, level_means(tr.occ, tr.wsum, weights), n_s)
+    rho = float(max(abs(np.linalg.eigvals(q)), default=0.0))
     if rho >= 1.0:
         raise SwarmmapError("the simulated variant: the database never knows every object")
     extra = min(_GRID_TAIL, _steps_to(rho, float(surv[-1])))
     if extra:
         surv = np.concatenate([surv, _tail(x, q, extra)])
         x = x @ np.linalg.matrix_power(q, extra)
-    fund = np.linalg.solve(np.eye(n_s) - q, np.ones(n_s))  # sum_t q^t 1
+    eye = np.eye(len(x))
+    fund = np.linalg.solve(eye - q, np.ones(len(x)))  # sum_t q^t 1
     t_end = len(surv) - 1
     m1 = float(x @ q @ fund)
-    m2 = float((2 * t_end + 1) * m1 + 2.0 * x @ q @ np.linalg.solve(np.eye(n_s) - q, fund))
+    m2 = float((2 * t_end + 1) * m1 + 2.0 * x @ q @ np.linalg.solve(eye - q, fund))
     return LearningTime(pr.step_s, surv, Tail("sums", ratio=rho, a=m1, c=m2))
 
 
@@ -845,7 +835,8 @@ def _steps_to(rho: float, last: float) -> int:
 def occupied_zones(pr: Process, s: FloatArray, f: FloatArray) -> LocalZones:
     """Occupied zones of each kind (s[k], f[k]) under local communication."""
     # a sighting is one event however many robots heard it (rule 3 takes only a newer tau):
-    # it reaches the database once, at the first meeting of any of its k_bar knowers
+    # it reaches the database once, at the first meeting of any of its k_bar knowers, the
+    # sighter or, with (k_bar - 1) / k_bar, one of the robots it told
     k_bar = 1.0 + (pr.n_robots - 1) * pr.hearing()
     pairs = list(zip(s, f, strict=True))
     e0 = np.stack([local_robot_chain(a, b, copy_positive=False) for a, b in pairs])
@@ -859,7 +850,7 @@ def occupied_zones(pr: Process, s: FloatArray, f: FloatArray) -> LocalZones:
         accept[k, S_STATE], accept[k, F_STATE] = acceptance(
             (n - 1) * a, (n - 1) * b, meet[k, S_STATE], pr.p_db
         )
-    return LocalZones(n, e0, ep, meet, accept)
+    return LocalZones(n, e0, ep, meet, accept, relayed=1.0 - 1.0 / k_bar)
 
 
 def acceptance(rate_s: float, rate_f: float, p_s_del: float, p_f_del: float) -> tuple[float, float]:

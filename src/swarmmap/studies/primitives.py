@@ -248,7 +248,7 @@ def revisit_law(counts: Sequence[float]) -> tuple[float, float]:
     return mean, math.sqrt(max(0.0, squares / n - mean * mean)) / mean
 
 
-def geometric_revisit_cv(cross: Sequence[float]) -> float:
+def geometric_revisit_cv(cross: Sequence[float] | np.ndarray) -> float:
     """The CV of the revisit times pooled over every entry when zone z is crossed
     independently with probability p_z a step (section 3's trials): a mixture of geometric
     laws (mean 1 / p, second moment (2 - p) / p^2), each zone weighted by its share of the
