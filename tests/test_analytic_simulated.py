@@ -124,6 +124,7 @@ def test_one_objects_first_passage_is_its_zones_exit_from_level_0():
     means = np.tile([0.0, 24.75, 49.5, 90.0], (41, 1))
     surv, x, q = kao.first_passage(np.repeat(zone[None], 40, axis=0), means, 1)
     np.testing.assert_allclose(surv, 0.85 ** np.arange(41))
+    np.testing.assert_allclose(x, [0.85**40])  # the mass still at level 0: all that is left
     np.testing.assert_allclose(q, [[0.85]])
 
 
