@@ -43,6 +43,8 @@ def main() -> None:
     ap.add_argument("--duration", type=float, default=None)
     ap.add_argument("--jobs", type=int, default=1)
     args = ap.parse_args()
+    if (args.period is None) != (args.duration is None):
+        ap.error("--period and --duration go together (the dynamic means), or neither")
     with open(args.rates) as fh:
         cal = yaml.safe_load(fh)
     metrics = ("mean_correct", "mean_incorrect") if args.period else ("learning_time_s",)
@@ -79,10 +81,11 @@ def main() -> None:
             key = "mean_time_s" if metric == "learning_time_s" else metric
             mean, se = _mean_se(runs[metric].to_numpy(float))
             err = (model[key] - mean) / mean
+            in_se = f" ({(model[key] - mean) / se:+.1f} SE)" if se > 0 else ""
             sets = " ".join(args.set) or "–"
             print(
                 f"| {point} | {sets} | {metric} | {mean:.3g} ± {se:.2g} | {model[key]:.3g} | "
-                f"{err:+.0%} ({(model[key] - mean) / se:+.1f} SE) |",
+                f"{err:+.0%}{in_se} |",
                 flush=True,
             )
 

@@ -168,7 +168,7 @@ def mc(args) -> None:
     config = load_config(overrides=args.set)
     print("| N_r | N_s | variant | Monte Carlo (± SE) | gap |")
     print("|---|---|---|---|---|")
-    for n, n_obj, runs in ((1, 1, 2000), (5, 1, 2000), (5, 2, 2000), (3, 4, 1000)):
+    for n, n_obj, runs in ((1, 1, 2000), (5, 1, 2000), (5, 2, 2000), (3, 4, 2000), (5, 4, 2000)):
         ar = arena_from_config("small", config)
         pr = primitives(ar, constants_from_config(config))
         proc = sim.process_from_config(config, ar, pr, "local", n, n_obj)

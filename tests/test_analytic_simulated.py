@@ -216,14 +216,15 @@ def test_a_shorter_jamming_window_speeds_global_learning_with_several_robots():
 
 @pytest.mark.slow
 @pytest.mark.parametrize(
-    ("n_robots", "n_objects", "runs"), [(2, 1, 2000), (5, 1, 2000), (3, 4, 1000)]
+    ("n_robots", "n_objects", "bound"), [(2, 1, None), (5, 1, None), (3, 4, 0.10), (5, 4, 0.12)]
 )
-def test_the_learning_time_matches_its_process(n_robots, n_objects, runs):
+def test_the_learning_time_matches_its_process(n_robots, n_objects, bound):
     """The variant against the step-by-step Monte Carlo of the process it assumes, with the
-    exact threshold H over the objects' weights, within 3 standard errors. One object: H is
-    w > 1 and the count chain the zone itself (the first-order kernel, the grid, copies taken
-    at the database's weight); four: the weights lumped into levels (:mod:`.known_at_once`).
-    docs/model.md, section 11, has the other points and their errors."""
+    exact threshold H over the objects' weights, 2000 runs. One object: H is w > 1 and the
+    count chain the zone itself (the first-order kernel, the grid, copies taken at the
+    database's weight), within 3 standard errors. Four: the weights lumped into levels
+    (:mod:`.known_at_once`), each level's zones at its mean in H, which costs a few per cent
+    (docs/model.md, section 11, gives the measured gaps): within the relative ``bound``."""
     proc, pr = _process("local", "small", n_robots, n_objects)
     s, f = proc.occupied_rates()
     zones = sim.occupied_zones(proc, s, f)
@@ -237,13 +238,107 @@ def test_the_learning_time_matches_its_process(n_robots, n_objects, runs):
         pr.p_db,
         n_robots,
         n_objects,
-        runs,
+        2000,
         np.random.default_rng(7),
         relayed=zones.relayed,
     )
     assert (steps > 0).all()
     se = steps.std(ddof=1) / math.sqrt(steps.size)
-    assert abs(model - steps.mean()) < 3 * se, (model, steps.mean(), se)
+    if bound is None:
+        assert abs(model - steps.mean()) < 3 * se, (model, steps.mean(), se)
+    else:
+        assert abs(model / steps.mean() - 1.0) < bound, (model, steps.mean(), se)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(("n_robots", "bound"), [(1, 0.10), (3, 0.08)])
+def test_global_learning_time_with_four_objects_matches_its_process(n_robots, bound):
+    """Global communication, four objects: the variant against the Monte Carlo of its chain's
+    turns (tests/analytic_reference.mc_simulated_global) per object zone, learned at the first
+    step where every object's weight clears the exact H, 3000 runs."""
+    proc, _ = _process("global", "square", n_robots, 4)
+    s, f = proc.occupied_rates()
+    gz = sim.global_zones(proc, s, f)
+    model = sim.simulated_learning_time(proc).mean_steps
+    runs, steps = 3000, 1500
+    rng = np.random.default_rng(5)
+    pick = np.argsort(rng.random((runs, len(s))), axis=1)[:, :4]
+    kinds, inv = np.unique(np.stack([s, f]), axis=1, return_inverse=True)
+    w = np.zeros((steps + 1, runs, 4))
+    for k in range(kinds.shape[1]):
+        mask = inv[pick] == k
+        if mask.any():
+            w[:, mask] = mc_simulated_global(
+                kinds[0, k], kinds[1, k], gz.quiet, gz.tells, n_robots, steps, int(mask.sum()), rng
+            )
+    pos = w > 0
+    count = pos.sum(axis=2)
+    hi = np.where(pos, w, -np.inf).max(axis=2)
+    lo = np.where(pos, w, np.inf).min(axis=2)
+    mean = np.where(pos, w, 0.0).sum(axis=2) / np.maximum(count, 1)
+    bar = np.maximum(((hi - lo) / 2 + mean) / 2, 1.0)
+    learned = (count == 4) & (w > bar[:, :, None]).all(axis=2)
+    assert learned.any(axis=0).all()
+    first = learned.argmax(axis=0)
+    assert abs(model / first.mean() - 1.0) < bound, (model, first.mean())
+
+
+def test_the_compiled_transient_is_the_plain_one():
+    """The compiled loop of :func:`transient` (levels, the relay's four non-zeros per row,
+    acceptance at w = 0, several sub-steps) against LocalZones.robots_step and apply."""
+    proc, _ = _process("local", "small", 12, 4)
+    s, f = proc.occupied_rates()
+    kinds = np.unique(np.stack([s, f]), axis=1)
+    zones = sim.occupied_zones(proc, kinds[0], kinds[1])
+    assert zones.sub > 1
+    assert zones.relayed > 0
+    n_k, g = kinds.shape[1], len(sim.GRID)
+    r0 = np.zeros((n_k, 2, sim.N_ROBOT_STATES))
+    r0[:, :, sim.N_STATE] = 1.0
+    p0 = np.zeros((n_k, g))
+    p0[:, 0] = 1.0
+    lev = kao.weight_levels(sim.GRID)
+    tr = sim.transient(zones, p0, r0, lev)
+    ind = (lev[None, :] == np.arange(kao.N_LEVELS)[:, None]).astype(float)
+    cur, robot = p0, r0
+    for t in range(60):
+        np.testing.assert_allclose(tr.occ[t], cur @ ind.T, atol=1e-12)
+        np.testing.assert_allclose(tr.wsum[t], (cur * sim.GRID) @ ind.T, atol=1e-10)
+        robot = zones.robots_step(robot)
+        split = cur[:, None, :] * ind[None]
+        for _ in range(zones.sub):
+            split = zones.apply(split, robot)
+        np.testing.assert_allclose(tr.flux[t], split @ ind.T, atol=1e-12)
+        cur = split.sum(axis=1)
+
+
+def test_the_tail_keeps_to_the_states_the_chain_can_reach():
+    """Two objects, a level never occupied (its row carried as staying): the tail's chain
+    has no such closed class (rho < 1), and S beyond the transient is the count chain's own."""
+    zone = np.eye(kao.N_LEVELS)
+    zone[0, :2] = [0.9, 0.1]
+    zone[1, 1:3] = [0.9, 0.1]  # level 3 is never reached
+    means = np.tile([0.0, 20.0, 49.5, 90.0], (31, 1))
+    surv, x, q = kao.first_passage(np.repeat(zone[None], 30, axis=0), means, 2)
+    assert max(abs(np.linalg.eigvals(q))) < 1.0
+    full = kao.count_kernel(zone, 2)
+    known = kao.all_known(2, means[0])
+    y = np.zeros(len(known))
+    y[np.flatnonzero(kao.level_counts(2)[:, 0] == 2)[0]] = 1.0
+    expect = [1.0]
+    for _ in range(80):
+        y = y @ full
+        y[known] = 0.0
+        expect.append(y.sum())
+    np.testing.assert_allclose(surv, expect[:31], atol=1e-14)
+    tail = [float(x @ np.linalg.matrix_power(q, k) @ np.ones(len(x))) for k in range(1, 51)]
+    np.testing.assert_allclose(tail, expect[31:], atol=1e-14)
+
+
+def test_too_many_objects_for_the_count_chain_is_one_clear_error():
+    many = load_config(overrides=[f"arenas.small.n_objects={sim.MAX_STATIC_OBJECTS + 1}"])
+    with pytest.raises(ConfigError, match="n_objects"):
+        model_result(many, "local", "small", 2, variant="simulated")
 
 
 def test_too_many_robots_for_the_global_chain_is_one_clear_error():

@@ -12,8 +12,9 @@ and 5 m > M + 2 M_A. The weights are lumped into four levels (:data:`BOUNDS`):
 * 3: above 3/5 * 99 (two deliveries: 74.25): known whenever every zone is positive, since
   5 m > 3 * 99 >= M + 2 M_A.
 
-Each zone's level is a Markov chain with the weight chain's flux rates (zones independent, of
-one kind drawn by its share of the usable zones), and the count of zones per level a chain
+Each zone's level is a Markov chain with the weight chain's flux rates (zones independent; the
+zone kinds lumped at each step by their shares of the usable zones and their mass in each
+level, rather than each zone keeping its kind), and the count of zones per level a chain
 whose step moves every zone at once (:func:`count_kernel`). "All known" is n_0 = 0 and
 5 m > M + 2 M_A with m the mean weight of the lowest occupied level at that step, M that of
 the highest and M_A their mean over the N_s zones. The learning time is the first passage of
@@ -43,6 +44,8 @@ N_LEVELS = len(BOUNDS) + 1
 _RTOL = 1e-4
 """A step's level rates this close (relative) to the ones a count kernel was built with reuse
 that kernel."""
+_DONE = 1e-15
+"""Below this P(not yet learned) the rest of the transient is left to the homogeneous tail."""
 
 
 def weight_levels(grid: FloatArray) -> NDArray[np.int64]:
@@ -53,10 +56,12 @@ def weight_levels(grid: FloatArray) -> NDArray[np.int64]:
 @lru_cache(maxsize=8)
 def level_counts(n: int) -> NDArray[np.int64]:
     """Every (n_0, ..., n_{L-1}) summing to n, the count chain's states."""
-    return np.array(
+    out = np.array(
         [c for c in itertools.product(range(n + 1), repeat=N_LEVELS) if sum(c) == n],
         dtype=np.int64,
     )
+    out.flags.writeable = False  # cached: shared by every caller
+    return out
 
 
 def _count_kernel_loop():
@@ -182,7 +187,7 @@ def first_passage(
     surv = np.ones(len(zone) + 1)
     built = zone[0]
     kernel = count_kernel(built, n)
-    last = min(len(means) - 1, len(zone))
+    last = len(means) - 1  # the level means of step t + 1, or the last ones
     for t in range(len(zone)):
         if np.any(np.abs(zone[t] - built) > _RTOL * built + 1e-15):
             built = zone[t]
@@ -191,8 +196,14 @@ def first_passage(
         at = min(t + 1, last)
         x[all_known(n, means[at])] = 0.0
         surv[t + 1] = x.sum()
+        if surv[t + 1] < _DONE:  # the rest is the tail's, at this step's kernel and means
+            surv = surv[: t + 2]
+            last = at
+            break
+    else:
+        kernel = count_kernel(zone[-1], n)
     known = all_known(n, means[last])
-    q = count_kernel(zone[-1], n)[np.ix_(~known, ~known)]
+    q = kernel[np.ix_(~known, ~known)]
     x = x[~known]
     # the states the chain can still reach (a level never occupied keeps a staying row)
     reach = x > 0.0

@@ -23,22 +23,25 @@ One zone z, per step of the paper's unit:
 * **local**: a robot's entry since its last database meeting is N (nothing newer than its
   copy), S (a sighting, w = 99) or F (a crossing without detection, w = 1). A sighting is one
   event however many robots heard it (rule 3 takes only a newer tau), delivered at the first
-  meeting of any of its k = 1 + (N_r - 1) h knowers; an event is lost when a newer one of the
-  zone reached the database first (:func:`acceptance`). A delivery of value v makes the
-  database's weight (w + v) / 2;
+  meeting of any of its k = 1 + (N_r - 1) h knowers, one that heard it with (k - 1) / k (its
+  copy averaged with the 99: :attr:`LocalZones.maps`); an event is lost when a newer one of
+  the zone reached the database first (:func:`acceptance`), never while the database has
+  w = 0. A delivery of value v makes the database's weight (w + v) / 2;
 * **global**: the database hears a broadcast iff its robot is alone in its jamming window;
   sightings broadcast (z, 99) and, under ``broadcast`` forgetting, a robot whose entry has
   w > 1 broadcasts its forgetting (z, 1): the chain is on (j, w), j the robots with w > 1
   (:class:`GlobalZones`);
 * what the database knows: w > H and w > 1, H = ((M - m) / 2 + M_A) / 2 over its positive
-  weights, replaced by a bar theta per zone (:func:`static_threshold`,
-  :func:`dynamic_threshold`); "every object known at once" is the first passage of a count
-  chain in which each zone's known indicator flips at the weight chain's flux rates.
+  weights. The static runs read H off four weight levels of the object zones, and "every
+  object known at once" is the first passage of the chain on the counts of zones per level
+  (:mod:`.known_at_once`); the dynamic means replace H by a bar theta per zone
+  (:func:`dynamic_threshold`).
 
 Approximations (measured in docs/model.md): robots independent given the database's weight,
 their copies taken at its current weight; at most one delivery per zone and sub-step; weights
-on a grid of 1 (split linearly); zones independent; the bar theta for H; the known indicator
-lumped into a two-state chain; robot-robot exchanges left out; the incorrect entries that
+on a grid of 1 (split linearly); zones independent, the kinds lumped by their shares at each
+step; each level's zones at its mean weight in H (the static runs), the bar theta (the
+dynamic ones); robot-robot exchanges at meetings left out; the incorrect entries that
 wrong-zone sightings write elsewhere left out (they only move H).
 """
 
@@ -84,6 +87,8 @@ __all__ = [
 FloatArray = NDArray[Any]
 
 MAX_GLOBAL_ROBOTS = 12
+MAX_STATIC_OBJECTS = 20
+"""The static learning time's count chain has C(N_s + 3, 3) states (1771 for 20 objects)."""
 GRID = np.arange(0.0, 100.0)  # weights 0, 1, ..., 99: 0, STALE, SEEN and (1 + 99)/2 exactly
 _SETTLED = 1e-13  # a distribution this close (L1) to the step before has settled
 
@@ -205,6 +210,13 @@ def process_from_config(
     n_objects: int,
 ) -> Process:
     """The simulated process from the keys the event backend reads (module docstring)."""
+    if n_objects > MAX_STATIC_OBJECTS:
+        raise ConfigError(
+            "n_objects",
+            n_objects,
+            f"at most {MAX_STATIC_OBJECTS} for the simulated variant (its chain on the counts "
+            "of object zones per weight level grows as N_s^3)",
+        )
     if comm == "global" and n_robots > MAX_GLOBAL_ROBOTS:
         raise ConfigError(
             "--robots",
@@ -407,26 +419,16 @@ _MAPS = np.stack([np.eye(len(GRID))] + [_average_with(v) for v in ROBOT_VALUES[1
 class Transient:
     """Per step t and kind k, the weights lumped into levels (an int per state): P(level l)
     ``occ`` (T, K, L), P(level i at t and j at t + 1) ``flux`` (T, K, L, L) and E[w; level l]
-    ``wsum`` (T, K, L); ``end`` the weights at the last step (settled after). With the two
-    levels of a known mask (1: known) ``pk``, ``rise`` and ``stay`` are P(known), P(known at
-    t + 1 and not at t) and P(known at t and at t + 1)."""
+    ``wsum`` (T, K, L), until the weights have settled. With the two levels of a known mask
+    (1: known) ``pk`` is P(known)."""
 
     occ: FloatArray
     flux: FloatArray
     wsum: FloatArray
-    end: FloatArray
 
     @property
     def pk(self) -> FloatArray:
         return self.occ[:, :, 1]
-
-    @property
-    def rise(self) -> FloatArray:
-        return self.flux[:, :, 0, 1]
-
-    @property
-    def stay(self) -> FloatArray:
-        return self.flux[:, :, 1, 1]
 
     @property
     def mean(self) -> FloatArray:
@@ -458,7 +460,8 @@ def _sparse_maps(maps: FloatArray) -> tuple[NDArray[np.int64], FloatArray]:
 def _robots_phase_kernel():
     """The compiled loop of :func:`transient` while the robots' marginals settle (numba,
     compiled on first use and cached): the same operations as ``LocalZones.robots_step`` and
-    ``LocalZones.apply`` with the averaging maps' two non-zeros per row."""
+    ``LocalZones.apply`` with the averaging maps' non-zeros per row (two, four for a relayed
+    sighting's mixture)."""
     import numba
 
     @numba.njit(cache=True)
@@ -576,7 +579,7 @@ def transient(
         raise SwarmmapError(
             f"the simulated variant: the robots' entries have not settled in {max_steps} steps"
         )
-    head = Transient(occ, flux, wsum, cur)
+    head = Transient(occ, flux, wsum)
     return _fixed_phase(zones.kernel(robot), cur, lev, n_lev, GRID, head)
 
 
@@ -660,7 +663,6 @@ def _fixed_phase(
         np.concatenate([head.occ, f[:, :, :n_lev]]),
         np.concatenate([head.flux, f[:, :, n_lev : n_lev + ll].reshape(t, n_k, n_lev, n_lev)]),
         np.concatenate([head.wsum, f[:, :, n_lev + ll :]]),
-        cur,
     )
 
 
@@ -734,7 +736,6 @@ class GlobalZones:
             np.zeros((0, n_k, n_lev)),
             np.zeros((0, n_k, n_lev, n_lev)),
             np.zeros((0, n_k, n_lev)),
-            p0,
         )
         states = np.tile(lev, self.n_robots + 1)
         return _fixed_phase(self.kernel(), np.asarray(p0, float), states, n_lev, self.weights, head)
