@@ -142,19 +142,26 @@ def all_known(n: int, means: FloatArray) -> NDArray[np.bool_]:
     return (c[:, 0] == 0) & (5.0 * w[lowest] > w[highest] + 2.0 * mean)
 
 
+def _carried(num: FloatArray, den: FloatArray, start: FloatArray) -> FloatArray:
+    """num / den per step (den per level), and where a level has no mass the value of the last
+    step that had some (at first, ``start``)."""
+    out = np.empty_like(num)
+    last = np.array(start, dtype=float)
+    for t in range(len(num)):
+        valid = den[t] > 1e-14
+        last[valid] = num[t, valid] / den[t, valid].reshape(-1, *[1] * (num.ndim - 2))
+        out[t] = last
+    return out
+
+
 def zone_kernels(occ: FloatArray, flux: FloatArray, kinds: FloatArray) -> FloatArray:
     """Per step, a zone's level kernel (T, L, L): the zones of each kind (``kinds``, their
     shares) lumped together, P(level j at t + 1 | level i at t). A level with no mass keeps
     the kernel row it last had (at first, staying)."""
     num = np.einsum("k,tkij->tij", kinds, flux)
     den = np.einsum("k,tki->ti", kinds, occ)
-    out = np.empty_like(num)
-    row = np.eye(N_LEVELS)
-    for t in range(len(num)):
-        valid = den[t] > 1e-14
-        row[valid] = num[t, valid] / den[t, valid, None]
-        out[t] = row / row.sum(axis=1, keepdims=True)
-    return out
+    out = _carried(num, den, np.eye(N_LEVELS))
+    return out / out.sum(axis=2, keepdims=True)
 
 
 def level_means(occ: FloatArray, wsum: FloatArray, kinds: FloatArray) -> FloatArray:
@@ -162,13 +169,7 @@ def level_means(occ: FloatArray, wsum: FloatArray, kinds: FloatArray) -> FloatAr
     keeps the mean it last had)."""
     num = np.einsum("k,tkl->tl", kinds, wsum)
     den = np.einsum("k,tkl->tl", kinds, occ)
-    out = np.empty_like(num)
-    last = np.zeros(N_LEVELS)
-    for t in range(len(num)):
-        valid = den[t] > 1e-14
-        last[valid] = num[t, valid] / den[t, valid]
-        out[t] = last
-    return out
+    return _carried(num, den, np.zeros(N_LEVELS))
 
 
 def first_passage(
