@@ -34,8 +34,7 @@ from swarmmap.run.scenario import Streams
 from swarmmap.sensor import kernel
 from swarmmap.sensor.simulate import Simulation
 from swarmmap.studies import primitives
-
-COMM = {"small": "local", "big": "local", "square": "global"}
+from swarmmap.studies.calibration import FIGURE_COMM as COMM
 
 
 class _Entries:
