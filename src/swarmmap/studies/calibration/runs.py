@@ -49,9 +49,9 @@ def calibrated_plan(plan: FigurePlan, event_runs: int | None = None) -> FigurePl
         if p.kind not in ("learning_time", "means"):  # a run's series: neither drawn nor compared
             panels.append(Panel(p.name, p.kind, p.comm, p.arena, (), ()))
             continue
-        runs = {"runs": event_runs} if event_runs and p.kind == "learning_time" else {}
+        replicas = event_runs if event_runs and p.kind == "learning_time" else None
         sims = tuple(
-            replace(s, variant="calibrated", **runs)
+            replace(s, variant="calibrated", runs=replicas or s.runs)
             for s in p.sims
             if s.backend == "event" and s.variant == "default"
         )
