@@ -27,6 +27,9 @@ errors and the relative error, in sample (a measured team size) or held out.
 - ``--whole-steps``: also the sensor's learning times counted in whole model steps (each
   rounded up to the end of the step it falls in, as the event backend and the model count
   theirs), and the event backend against them;
+- ``--known-after K ...``: also the mean number of objects the database knows at the end of
+  model step K in each backend (the first steps show the robots' start visits,
+  ``event.start_visit``);
 - ``--ideal``: the event runs in the ideal mode (perfect learning, no false forgetting: the
   analytic model's assumptions), for the analytic-vs-event gap.
 
@@ -55,7 +58,21 @@ def _times(specs, cfg, jobs):
     out = run_batch(specs, cfg, jobs=jobs)
     t = np.array([r["learning_time_s"] for r in out], dtype=float)
     censored = sum(bool(r.get("capped")) for r in out)
-    return t, censored
+    return t, censored, out
+
+
+def _known_at(runs, t_s: float) -> np.ndarray:
+    """Per run, the objects the database knows at ``t_s`` (its correct count's last change
+    at or before it)."""
+    out = []
+    for r in runs:
+        times, correct = r["series"]["time_s"], r["series"]["correct"]
+        out.append(correct[np.searchsorted(times, t_s + 1e-9, side="right") - 1])
+    return np.asarray(out, dtype=float)
+
+
+def _mean_se(x: np.ndarray) -> str:
+    return f"{x.mean():.2f} +- {x.std(ddof=1) / np.sqrt(x.size):.2f}"
 
 
 def _print_primitives(a, entry) -> None:
@@ -98,6 +115,7 @@ def main() -> None:
     ap.add_argument("--whole-steps", action="store_true")
     ap.add_argument("--primitives-only", action="store_true")
     ap.add_argument("--variant", default="consistent")
+    ap.add_argument("--known-after", type=int, nargs="*", default=[])
     a = ap.parse_args()
     comm = COMM[a.arena]
     base = load_config(overrides=a.sensor_set)
@@ -151,14 +169,15 @@ def main() -> None:
     print(f"# event overlay: {entry['event_note']}")
     ana_cfg = validate(calibration.calibrated_config(base, doc, a.arena, "analytic"))
     whole = " sensor in whole steps [s] | event vs it |" if a.whole_steps else ""
+    known = "".join(f" known after step {k}: sensor | event |" for k in a.known_after)
     print(
         "| robots | split | sensor mean +- SE [s] | event mean +- SE [s] | event vs sensor "
-        f"| analytic [s] | analytic vs event |{whole}"
+        f"| analytic [s] | analytic vs event |{whole}{known}"
     )
-    print("|---|---|---|---|---|---|---|" + "---|---|" * a.whole_steps)
+    print("|---|---|---|---|---|---|---|" + "---|---|" * (a.whole_steps + len(a.known_after)))
     step = entry["step_s"]
     for n in a.robots:
-        s, s_cap = _times(
+        s, s_cap, s_runs = _times(
             [
                 RunSpec("sensor", comm, a.arena, n, seed=a.seed + 100, replica=i)
                 for i in range(a.runs)
@@ -166,7 +185,7 @@ def main() -> None:
             base,
             a.jobs,
         )
-        e, e_cap = _times(
+        e, e_cap, e_runs = _times(
             [
                 RunSpec("event", comm, a.arena, n, seed=a.seed + 200, replica=i, ideal=a.ideal)
                 for i in range(a.event_runs)
@@ -190,6 +209,9 @@ def main() -> None:
                 f" {w.mean():.1f} +- {w.std(ddof=1) / np.sqrt(w.size):.1f} | "
                 f"{e.mean() / w.mean() - 1:+.0%} |"
             )
+        for k in a.known_after:  # the event backend counts a step's sightings at its end
+            row += f" {_mean_se(_known_at(s_runs, k * step))} |"
+            row += f" {_mean_se(_known_at(e_runs, k * step))} |"
         print(row, flush=True)
 
 

@@ -77,6 +77,7 @@ from swarmmap.analytic.known_at_once import (
 from swarmmap.analytic.sweep import SweepLaw, first_sighting_hazard
 from swarmmap.errors import ConfigError, SwarmmapError
 from swarmmap.world.geometry import Arena, Primitives
+from swarmmap.world.position_error import check_schedule, mean_share
 
 __all__ = [
     "GRID",
@@ -125,8 +126,21 @@ class Process:
     ``omega`` is :func:`collision_fraction`; ``wrong_zone`` and ``spot_miss`` are a robot's
     position error (``event.wrong_zone``, ``event.spot_miss``: docs/model.md, section 11);
     ``sweep`` the robots' sweep (``model.sweep``, with ``event.exploration`` walk; None:
-    independent crossings).
+    independent crossings); ``by_time`` the position error by the time since the start
+    (``event.position_error_by_time``, in place of the two shares; :meth:`over`).
     """
+
+    def over(self, until_s: float) -> Process:
+        """The process with the two shares of ``by_time`` averaged over [0, ``until_s``]
+        (``inf``: the settled shares of the last bin); itself without ``by_time``."""
+        if self.by_time is None:
+            return self
+        return dataclasses.replace(
+            self,
+            wrong_zone=mean_share(self.by_time, "wrong_zone", until_s),
+            spot_miss=mean_share(self.by_time, "spot_miss", until_s),
+            by_time=None,
+        )
 
     comm: str
     n_robots: int
@@ -144,6 +158,7 @@ class Process:
     wrong_zone: float = 0.0
     spot_miss: float = 0.0
     sweep: SweepLaw | None = None
+    by_time: Mapping[str, Any] | None = None
 
     def occupied_rates(self) -> tuple[FloatArray, FloatArray]:
         """(s, f) per usable zone holding an object: a sighting recorded in the zone (a share
@@ -262,11 +277,16 @@ def process_from_config(
     if global_forgetting not in ("broadcast", "none"):
         raise ConfigError("event.global_forgetting", global_forgetting, "one of broadcast, none")
     spot_miss = float(options.get("spot_miss", 0.0))
-    if spot_miss and forgetting != "spot":
+    by_time = check_schedule(options.get("position_error_by_time"))
+    misses = [spot_miss] if by_time is None else by_time["spot_miss"]
+    if any(misses) and forgetting != "spot":
         raise ConfigError(
-            "event.spot_miss", spot_miss, "0 with event.forgetting zone (a miss of a spot's pass)"
+            "event.spot_miss" if by_time is None else "event.position_error_by_time.spot_miss",
+            spot_miss if by_time is None else misses,
+            "0 with event.forgetting zone (a miss of a spot's pass)",
         )
     return Process(
+        by_time=by_time,
         sweep=_sweep_law(config, options),
         comm=comm,
         n_robots=n_robots,
@@ -959,8 +979,19 @@ def static_chains(pr: Process) -> tuple[FloatArray, Any]:
 def simulated_learning_time(process: Process) -> LearningTime:
     """The learning time of the simulated process: the first step at which the database knows
     every object's zone, H read off the zones' weight levels (:mod:`.known_at_once`; local or
-    global)."""
-    pr = process
+    global). With the position error by the time since the start (``Process.by_time``), its
+    shares are averaged over the run until the mean learning time: a fixed point, from the
+    settled shares, of two more evaluations (docs/model.md, section 11)."""
+    if process.by_time is None:
+        return _learning_time(process)
+    learned = _learning_time(process.over(math.inf))
+    for _ in range(2):
+        learned = _learning_time(process.over(learned.mean_s))
+    return learned
+
+
+def _learning_time(pr: Process) -> LearningTime:
+    """:func:`simulated_learning_time` with constant shares."""
     n_s = pr.n_objects
     if n_s == 0:
         return LearningTime(pr.step_s, np.zeros(1), Tail("none"))
@@ -1073,9 +1104,11 @@ def simulated_dynamic_model(pr: Process, arena: Arena, period_s: float):
     """The dynamic extension (:mod:`.dynamic`) with the simulated process's F, R and late
     deliveries, each from the weight chains (docs/model.md, section 11): an object arrives in
     a zone long vacated; after its stay of P the zone's weights, known or not, decay under the
-    empty zone's rule 2 (R, and R_late for the mass the database did not know at the move)."""
+    empty zone's rule 2 (R, and R_late for the mass the database did not know at the move).
+    A position error by the time since the start takes its settled shares (the last bin's)."""
     from swarmmap.analytic.dynamic import DynamicModel, stale_quiet
 
+    pr = pr.over(math.inf)  # runs of many periods: the settled position error
     zones = arena.zones
     n_free = float(zones.n_usable - pr.n_objects)
     dx = pr.step_s

@@ -112,7 +112,8 @@ def first_sighting_hazard(law: SweepLaw, cross: FloatArray, see: FloatArray) -> 
         full[:n, n] = -q.sum(axis=1)
         step = expm(full)
         stay, sighted = step[:n, :n], step[:n, n]
-        v, rows, calm = alpha, [], 0
+        v, calm = alpha, 0
+        rows: list[float] = []
         while True:
             h = float(v @ sighted)
             if rows:

@@ -316,6 +316,42 @@ properties:
           event.plain), not --ideal. Measured by the calibration: the sensor robots' rule-2
           triggers of occupied zones per visit that did not see the object, capped at 1
           (docs/hierarchy.md).
+      position_error_by_time:
+        type: ["object", "null"]
+        default: null
+        additionalProperties: false
+        required: [edges_s]
+        properties:
+          edges_s:
+            type: array
+            items: {type: number, minimum: 0}
+            default: [0]
+            description: The bins' starts [s], 0 first, then increasing; the last bin is open.
+          wrong_zone:
+            type: array
+            items: {type: number, minimum: 0, maximum: 1}
+            default: [0]
+            description: >
+              Per bin, the chance that a sighting is recorded in a neighbour zone (one share:
+              every bin alike).
+          spot_miss:
+            type: array
+            items: {type: number, minimum: 0, maximum: 1}
+            default: [0]
+            description: >
+              Per bin, the chance that an unseen visit of an occupied zone forgets it
+              (event.forgetting spot; one share: every bin alike).
+        description: >
+          A robot's position error by the time since the run's start, in place of
+          event.wrong_zone and event.spot_miss: the bins' starts in seconds (edges_s: 0 first,
+          then increasing; the last bin open) and, per bin, the chance that a sighting is
+          recorded in a neighbour zone (wrong_zone) and that an unseen visit of an occupied
+          zone forgets it (spot_miss; event.forgetting spot), each drawn with the share of the
+          bin its step's middle falls in. A sensor robot's odometry starts exact and drifts, so
+          both grow over a run's first minutes; the calibration measures them per bin
+          (beyond.calibration.position_error_by_time). null, the default: the constant
+          shares. Same refusals as event.wrong_zone and event.spot_miss
+          (docs/hierarchy.md, "The position error grows").
   sensor:
     type: object
     additionalProperties: false
@@ -706,6 +742,16 @@ properties:
               triggers of occupied zones per unseen visit as the chance that such a visit
               forgets (event.spot_miss, capped at 1); false: neither (a robot that always knows
               its zone).
+          position_error_by_time:
+            type: boolean
+            default: true
+            description: >
+              With position_error, give the two effects by the time since the run's start, as
+              measured per bin of it (event.position_error_by_time): a robot's odometry starts
+              exact and drifts, so the calibration's long runs measure more error than a short
+              learning run has. A bin the measurement runs did not reach takes the share of the
+              bin before it. false: one share each over the whole runs (event.wrong_zone,
+              event.spot_miss).
           analytic_variants:
             type: array
             items: {type: string, enum: [as_printed, consistent]}

@@ -49,6 +49,7 @@ from swarmmap.run.trace import DatabaseTrace, Outcome
 from swarmmap.world.draws import NEVER, Geometric, Uniform, inverse_rate
 from swarmmap.world.environment import Objects
 from swarmmap.world.memory import STALE, ArrayMemory, PerfectMemory
+from swarmmap.world.position_error import EDGES_S, Tally, check_schedule, share_at
 
 __all__ = [
     "CROSSING",
@@ -124,6 +125,9 @@ class Simulation:
         # A robot's position error (docs/hierarchy.md): its zone's crossings decide both.
         self.wrong_zone = float(opts["wrong_zone"])
         self.spot_miss = float(opts["spot_miss"])
+        # ... or both by the time since the start (world.position_error), and their counts
+        self._by_time = check_schedule(opts["position_error_by_time"])
+        self.position_error = Tally(EDGES_S if self._by_time is None else self._by_time["edges_s"])
         self.local = scenario.comm == "local"
         self.forget_broadcast = not self.local and opts["global_forgetting"] == "broadcast"
         prim = scenario.primitives
@@ -463,7 +467,10 @@ class Simulation:
                     self._forget_plain(r, z, step)
             elif occupied and not self.ideal:  # the estimate over the spot, the robot not
                 self.spot_miss_counts[1] += 1
-                if self.spot_miss and self._u_sense() < self.spot_miss:
+                miss = self._share("spot_miss", step)
+                forgets = bool(miss) and self._u_sense() < miss
+                self.position_error.add("spot_miss", self._mid_s(step), forgets, 1)
+                if forgets:
                     self.spot_miss_counts[0] += 1
                     self._forget_plain(r, z, step)
         elif occupied and not self.ideal and self._u_sense() < self._see[z]:
@@ -472,11 +479,35 @@ class Simulation:
             self._forget_plain(r, z, step)
         self.see_counts[0] += self.n_sighting - seen
 
+    def _position_error_extra(self) -> dict | None:
+        """``extra.position_error_by_time`` as the sensor backend reports it (every crossing
+        scheduled; spot misses with spot forgetting), or None."""
+        if not self.explicit or self.ideal:
+            return None
+        out = self.position_error.as_extra()
+        if not self.spot:
+            del out["spot_miss"]
+        return out
+
+    def _mid_s(self, step: int) -> float:
+        """The middle of ``step`` [s], the time its position error is drawn at."""
+        return (step - 0.5) * self.step_s
+
+    def _share(self, effect: str, step: int) -> float:
+        """``event.wrong_zone`` or ``event.spot_miss``, or with ``event.position_error_by_time``
+        the share of the bin the step's middle falls in."""
+        if self._by_time is None:
+            return self.wrong_zone if effect == "wrong_zone" else self.spot_miss
+        return share_at(self._by_time, effect, self._mid_s(step))
+
     def _sight_estimated(self, r: int, z: int, step: int) -> None:
         """Robot r sees the object of zone z and records it (rule 1, section 2.3) where it
         believes it is: with probability ``event.wrong_zone`` in a neighbour of z, drawn
         uniformly, as a robot whose odometry (section 2.1) has drifted across a border."""
-        if self.wrong_zone and self._u_sense() < self.wrong_zone:
+        wrong = self._share("wrong_zone", step)
+        wrong = bool(wrong) and self._u_sense() < wrong
+        self.position_error.add("wrong_zone", self._mid_s(step), wrong, 1)
+        if wrong:
             nb = self._neighbours[z]
             z = nb[min(len(nb) - 1, int(self._u_sense() * len(nb)))]
             self.n_wrong_zone += 1
@@ -804,6 +835,7 @@ class Simulation:
             "spot_miss_counts": self.spot_miss_counts
             if self.explicit and self.spot and not self.ideal
             else None,
+            "position_error_by_time": self._position_error_extra(),
             "crossing_rate_per_ring": [
                 c / (robot_steps * m) if robot_steps else 0.0
                 for c, m in zip(per_ring, zones_per_ring, strict=True)

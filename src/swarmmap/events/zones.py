@@ -29,6 +29,7 @@ from swarmmap.config import validate
 from swarmmap.errors import ConfigError
 from swarmmap.run.scenario import Scenario
 from swarmmap.world.geometry import ZoneGrid
+from swarmmap.world.position_error import check_schedule
 
 __all__ = ["ZoneRates", "check_exploration", "event_options", "zone_rates"]
 
@@ -108,7 +109,8 @@ def check_exploration(scenario: Scenario) -> None:
     The exploration walk (``event.exploration: walk``, :mod:`swarmmap.events.walk`) schedules
     every move: the ideal mode's sightings do not come from crossings (section 3), and
     ``event.plain`` schedules its own crossings. A robot's position error
-    (``event.wrong_zone``, ``event.spot_miss``) acts on a zone's crossings: it needs them
+    (``event.wrong_zone``, ``event.spot_miss``, or by the time since the start
+    ``event.position_error_by_time``) acts on a zone's crossings: it needs them
     scheduled (the walk or ``event.plain``), not the ideal mode, and ``spot_miss`` needs
     ``event.forgetting: spot``. :func:`zone_rates` calls it, so that whoever checks a
     scenario's rates (the calibration's overlays, before any run) meets every refusal the
@@ -129,12 +131,16 @@ def check_exploration(scenario: Scenario) -> None:
             " event.plain (its own scheduled crossings)",
         )
     explicit = bool(opts["plain"]) or walk
+    schedule = check_schedule(opts["position_error_by_time"])
     for key, allowed in (("wrong_zone", True), ("spot_miss", opts["forgetting"] == "spot")):
-        value = float(opts[key])
-        if value and (scenario.ideal or not explicit or not allowed):
+        values = [float(opts[key])]
+        name = f"event.{key}"
+        if schedule is not None:
+            values, name = schedule[key], f"event.position_error_by_time.{key}"
+        if any(values) and (scenario.ideal or not explicit or not allowed):
             raise ConfigError(
-                f"event.{key}",
-                value,
+                name,
+                values[0] if len(values) == 1 else values,
                 "0 with --ideal, with independent crossings (it acts on a zone's crossings:"
                 " event.exploration walk or event.plain)"
                 + ("" if key == "wrong_zone" else " or with event.forgetting zone"),

@@ -28,7 +28,9 @@ the calibration to pool and give intervals (docs/hierarchy.md):
 - ``jamming``: global communication, (cycle, broadcasting worker) pairs and those that shared
   their cycle with another broadcaster, for the jamming window;
 - ``occupancy.database_disc``: P_db read as the fraction of time within the database's disc,
-  beside ``p_db`` read as meetings.
+  beside ``p_db`` read as meetings;
+- ``position_error_by_time``: the sightings in a wrong zone and (spot forgetting) the spot
+  misses per bin of the time since the start (:class:`PositionErrorBins`).
 
 A rate is reported only when its exposure is non-zero (e.g. no ``p_db`` without a database in
 the arena, no ``p_c`` without a local broadcast). ``extra["rate_counts"]`` keeps each rate's
@@ -45,9 +47,10 @@ from numpy.typing import NDArray
 
 from swarmmap.sensor import kernel
 from swarmmap.world.geometry import Arena
+from swarmmap.world.position_error import EDGES_S, Tally
 from swarmmap.world.sweep import sweep_counts
 
-__all__ = ["measurements", "zone_rings"]
+__all__ = ["PositionErrorBins", "measurements", "zone_rings"]
 
 
 def zone_rings(arena: Arena) -> tuple[NDArray[np.int64], NDArray[np.float64]]:
@@ -57,6 +60,52 @@ def zone_rings(arena: Arena) -> tuple[NDArray[np.int64], NDArray[np.float64]]:
     ring, n_rings = zones.ring_index()
     area = np.bincount(ring, weights=zones.areas_m2, minlength=n_rings) / zones.areas_m2.sum()
     return ring, area
+
+
+class PositionErrorBins:
+    """The position error's effects per bin of the time since the start
+    (:mod:`swarmmap.world.position_error`), from the kernel's running counts: sightings in the
+    right and in a wrong zone (``wrong_zone``: wrong over both), and with spot forgetting the
+    rule-2 triggers of occupied zones over the unseen visits of occupied zones (``spot_miss``).
+    :meth:`tick` before each cycle is sensed moves the counts so far into their bin once the
+    clock reaches the next bin's start; :meth:`as_extra` closes the last one."""
+
+    def __init__(self, spot: bool) -> None:
+        self.spot = spot
+        self.tally = Tally()
+        self._bin = 0
+        self._next_s = EDGES_S[1] if len(EDGES_S) > 1 else math.inf
+        self._last = np.zeros(5)
+
+    def _flush(self, stats: NDArray[np.float64], occupied_exits: int) -> None:
+        now = np.array(
+            [
+                stats[kernel.ST_SIGHT_OK],
+                stats[kernel.ST_SIGHT_WRONG_ZONE],
+                stats[kernel.ST_OCC_VISITS],
+                stats[kernel.ST_OCC_VISITS_SEEN],
+                float(occupied_exits),
+            ]
+        )
+        ok, wrong, visits, seen, exits = now - self._last
+        start = EDGES_S[self._bin]
+        self.tally.add("wrong_zone", start, wrong, ok + wrong)
+        if self.spot:
+            self.tally.add("spot_miss", start, exits, visits - seen)
+        self._last = now
+
+    def tick(self, t_s: float, stats: NDArray[np.float64], occupied_exits: int) -> None:
+        while t_s >= self._next_s - 1e-9:
+            self._flush(stats, occupied_exits)
+            self._bin += 1
+            self._next_s = EDGES_S[self._bin + 1] if self._bin + 1 < len(EDGES_S) else math.inf
+
+    def as_extra(self, stats: NDArray[np.float64], occupied_exits: int) -> dict[str, Any]:
+        self._flush(stats, occupied_exits)
+        out = self.tally.as_extra()
+        if not self.spot:
+            del out["spot_miss"]
+        return out
 
 
 def _rate(count: float, exposure: float) -> float | None:

@@ -24,7 +24,7 @@ from numpy.typing import NDArray
 from swarmmap.run.scenario import Scenario, Streams
 from swarmmap.run.trace import DatabaseTrace, Outcome
 from swarmmap.sensor import kernel
-from swarmmap.sensor.measure import measurements, zone_rings
+from swarmmap.sensor.measure import PositionErrorBins, measurements, zone_rings
 from swarmmap.sensor.params import SensorParams, pack, params_for
 from swarmmap.sensor.radio import Broadcast, Radio
 from swarmmap.sensor.sensors import compass
@@ -144,6 +144,7 @@ class Simulation:
         self._relocations = self.objects.relocation_times(scenario.end_s)
         self._next = next(self._relocations, None)
         self.observer = observer
+        self._by_time = PositionErrorBins(p.forgetting == "spot")
         self.cycles = 0
         self.t = 0.0
         self._sense(0.0)
@@ -281,6 +282,7 @@ class Simulation:
             self.events["relocation"] += 1
             self._record(t_move)
             self._next = next(self._relocations, None)
+        self._by_time.tick(t, self.stats, self.occupied_exits)
         self._sense(t)
 
     def run(self) -> Outcome:
@@ -334,6 +336,7 @@ class Simulation:
         events = dict(self.events)
         events.update({k: v for k, v in counted.items() if v})
         extra["all_known_once_s"] = self.all_known_once_s
+        extra["position_error_by_time"] = self._by_time.as_extra(self.stats, self.occupied_exits)
         extra["database_present"] = self.database_present
         extra["positioning"] = self.params.positioning
         return Outcome(

@@ -44,7 +44,11 @@ leaves implicit, and the sensor backend measures each (docs/hierarchy.md):
   Independent crossings give 1, 1 and 1 (a memoryless clock's first entry takes a full mean
   revisit time); a sweep enters unseen zones sooner and more regularly;
 - ``jamming_window_s``: global communication, how close two broadcasts must be to collide
-  (:func:`jamming_window`; the event backend's ``event.jamming_window_s``, one step by default).
+  (:func:`jamming_window`; the event backend's ``event.jamming_window_s``, one step by default);
+- ``position_error_by_time``: ``sighting_wrong_zone`` and ``spot_miss`` per bin of the time
+  since the run's start (:func:`pooled_position_error`, ``extra.position_error_by_time``): a
+  robot's odometry starts exact and drifts, so both grow over a run's first minutes (the event
+  backend's ``event.position_error_by_time``).
 
 Each run result carries its counts (``extra.see_counts``, ``extra.forgetting_counts``,
 ``extra.db_occupancy_counts``, ``extra.jamming``, ``extra.crossings_per_ring``,
@@ -72,6 +76,7 @@ __all__ = [
     "mean_usable",
     "poisson_ci",
     "pooled_jamming_window",
+    "pooled_position_error",
     "pooled_revisit_cv",
     "pooled_sweep",
     "primitive_counts",
@@ -409,3 +414,64 @@ def pooled_sweep(runs: Sequence[Mapping[str, Any]], confidence: float) -> dict[s
 def mean_usable(values: np.ndarray, usable: np.ndarray) -> float:
     """Mean of a per-zone array over the usable zones (where objects may lie)."""
     return float(np.mean(np.asarray(values)[np.asarray(usable, dtype=bool)]))
+
+
+def pooled_position_error(
+    runs: Sequence[Mapping[str, Any]], confidence: float
+) -> dict[str, Any] | None:
+    """The position error's effects per bin of the time since the start
+    (:mod:`swarmmap.world.position_error`) of ``runs`` (those with
+    ``extra.position_error_by_time``), pooled by summing counts and exposures per bin; None
+    without such a run. Per effect and bin: the share (None where the runs had no exposure),
+    its Clopper-Pearson interval, the count and the exposure; ``schedule``, the event
+    backend's ``event.position_error_by_time``: each bin's share, a bin without exposure
+    taking the one before it (0 before the first measured), ``spot_miss`` capped at 1 (a rate
+    per visit, as ``spot_miss``)."""
+    rows = [r["extra"]["position_error_by_time"] for r in runs
+            if (r.get("extra") or {}).get("position_error_by_time")]  # fmt: skip
+    if not rows:
+        return None
+    edges = rows[0]["edges_s"]
+    if any(row["edges_s"] != edges for row in rows):
+        raise ValueError("runs with different position-error bins cannot be pooled")
+    from scipy import stats
+
+    out: dict[str, Any] = {"edges_s": list(edges)}
+    schedule: dict[str, Any] = {"edges_s": list(edges)}
+    for effect in ("wrong_zone", "spot_miss"):
+        cells = [row[effect] for row in rows if effect in row]
+        if not cells:
+            continue
+        count, exposure = np.sum(np.asarray(cells, dtype=float), axis=0).T
+        value: list[float | None] = []
+        low: list[float | None] = []
+        high: list[float | None] = []
+        carried: list[float] = []
+        last = 0.0
+        for c, e in zip(count, exposure, strict=True):
+            if e <= 0:
+                value.append(None)
+                low.append(None)
+                high.append(None)
+                carried.append(last)
+                continue
+            share = float(c / e)
+            n = max(round(c), round(e))
+            ci = stats.binomtest(min(round(c), n), n).proportion_ci(
+                confidence_level=confidence, method="exact"
+            )
+            value.append(share)
+            low.append(float(ci.low))
+            high.append(float(ci.high))
+            last = min(1.0, share)
+            carried.append(last)
+        out[effect] = {
+            "value": value,
+            "ci_low": low,
+            "ci_high": high,
+            "count": count.tolist(),
+            "exposure": exposure.tolist(),
+        }
+        schedule[effect] = carried
+    out["schedule"] = schedule
+    return out

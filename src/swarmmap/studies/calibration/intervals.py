@@ -231,6 +231,7 @@ def measure(
             "jamming_window_s": lower.pooled_jamming_window(runs, confidence),
             "revisit_cv": lower.pooled_revisit_cv(runs, confidence),
             "sweep": lower.pooled_sweep(runs, confidence),
+            "position_error_by_time": lower.pooled_position_error(runs, confidence),
             **_ring_shares(runs, confidence),
         }
     return out

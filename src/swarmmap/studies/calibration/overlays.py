@@ -74,7 +74,14 @@ RATES_COLUMNS = (
 
 #: The exploration walk's event keys and the position error's, which need the walk's scheduled
 #: crossings and which the ideal mode refuses (events.zones.check_exploration).
-_WALK_KEYS = ("exploration", "walk_back", "walk_follow", "wrong_zone", "spot_miss")
+_WALK_KEYS = (
+    "exploration",
+    "walk_back",
+    "walk_follow",
+    "wrong_zone",
+    "spot_miss",
+    "position_error_by_time",
+)
 
 #: The sweep's law the analytic simulated variant reads from the event overlay (``model.sweep``,
 #: :func:`swarmmap.studies.primitives.pooled_sweep`); the event backend ignores it.
@@ -265,7 +272,9 @@ def _forgetting_overlay(
 
 
 def _walk_overlay(
-    config: Mapping[str, Any], prims: Mapping[str, Mapping[str, Any]]
+    config: Mapping[str, Any],
+    prims: Mapping[str, Mapping[str, Any]],
+    by_time: Mapping[str, Any] | None = None,
 ) -> dict[str, Any]:
     """The event backend's exploration walk (:mod:`swarmmap.events.walk`), by
     ``beyond.calibration.exploration``: ``walk``, section 2.3's rule; ``walk_shares``, the
@@ -275,7 +284,10 @@ def _walk_overlay(
     ``beyond.calibration.position_error`` it also has the sensor robots' position error, as
     measured: sightings recorded in a wrong zone and, when the event backend forgets by spot,
     the rule-2 triggers of occupied zones per unseen visit, as the chance that such a visit
-    forgets its zone (capped at 1)."""
+    forgets its zone (capped at 1); with ``beyond.calibration.position_error_by_time`` both
+    also per bin of the time since the start (``by_time``,
+    :func:`~swarmmap.studies.primitives.pooled_position_error`), which the event backend then
+    draws in place of the constant shares."""
     mode = config["beyond"]["calibration"]["exploration"]
     see = prims.get("see_given_crossing")
     if mode == "independent" or not see:
@@ -290,8 +302,20 @@ def _walk_overlay(
         if wrong:
             shares["wrong_zone"] = wrong["value"]
         miss = prims.get("spot_miss")
-        if miss and config["event"]["forgetting"] == "spot":  # a rate: at most once a visit
+        spot = config["event"]["forgetting"] == "spot"
+        if miss and spot:  # a rate: at most once a visit
             shares["spot_miss"] = min(1.0, miss["value"])
+        if by_time and config["beyond"]["calibration"]["position_error_by_time"]:
+            schedule = by_time["schedule"]
+            shares["position_error_by_time"] = {
+                "edges_s": list(schedule["edges_s"]),
+                "wrong_zone": list(schedule.get("wrong_zone") or [0.0] * len(schedule["edges_s"])),
+                **(
+                    {"spot_miss": list(schedule["spot_miss"])}
+                    if spot and "spot_miss" in schedule
+                    else {}
+                ),
+            }
     return {"exploration": "walk", "see_given_crossing": see["value"], **shares}
 
 
@@ -330,7 +354,8 @@ def write_rates(
         prims = {k: est.as_dict() for k, est in m["primitives"].items()}
         jam = m.get("jamming_window_s")
         forgetting_crossings, extra_event = _forgetting_overlay(config, arena, prims, jam, shares)
-        extra_event.update(_walk_overlay(config, prims))
+        by_time = m.get("position_error_by_time")
+        extra_event.update(_walk_overlay(config, prims, by_time))
         if crossings is not None and forgetting_crossings is not None:
             crossings = forgetting_crossings
         ev_overlay, mode, note = _event_overlay(
@@ -386,6 +411,8 @@ def write_rates(
             share = np.asarray(ar.zones.areas_m2) / ar.area_m2
             geometric = lower.geometric_revisit_cv(share)
             entry["revisit_cv"] = {**m["revisit_cv"], "geometric": geometric}
+        if by_time is not None:
+            entry["position_error_by_time"] = by_time
         sweep = m.get("sweep")
         if sweep is not None:
             entry["sweep"] = {
