@@ -162,6 +162,58 @@ def test_the_position_errors_effects_are_recovered():
             assert event[key] == pytest.approx(expected)
 
 
+def test_the_position_error_by_time_is_recovered():
+    """A schedule of both effects by the time since the start, fed to the event backend's walk
+    (spot forgetting), comes back bin by bin from the calibration's measurement within each
+    bin's interval (extra.position_error_by_time, pooled); the calibration's overlay feeds it
+    back (also through its --set overrides), and leaves it out with
+    ``beyond.calibration.position_error_by_time: false``."""
+    edges, wrong, miss = [0, 40, 120], [0.0, 0.3, 0.1], [0.5, 0.0, 0.2]
+    sched = f"{{edges_s: {edges}, wrong_zone: {wrong}, spot_miss: {miss}}}"
+    _p, batch = _walk_measured(
+        "event.forgetting=spot",
+        "event.see_given_crossing=0.5",
+        f"event.position_error_by_time={sched}",
+    )
+    pooled = primitives.pooled_position_error(batch["runs"], 0.95)
+    assert pooled["edges_s"] == [0.0, 40.0, 120.0]
+    for effect, fed in (("wrong_zone", wrong), ("spot_miss", miss)):
+        d = pooled[effect]
+        assert min(d["exposure"]) > 15  # sightings, unseen visits of occupied zones
+        for k, share in enumerate(fed):
+            _inside({"ci_low": d["ci_low"][k], "ci_high": d["ci_high"][k]}, share)
+        assert pooled["schedule"][effect] == d["value"]
+    on = _walk_overlay(batch, ["event.forgetting=spot"])
+    assert on["position_error_by_time"] == pooled["schedule"]
+    cfg = load_config(overrides=["event.forgetting=spot"])
+    doc = calibration.write_rates([batch], cfg, "/dev/null")
+    via_set = load_config(overrides=doc["arenas"]["square"]["overrides"]["event"])
+    got = via_set["event"]["position_error_by_time"]
+    for key, want in pooled["schedule"].items():
+        assert got[key] == pytest.approx(want, rel=1e-12)
+    off = ["event.forgetting=spot", "beyond.calibration.position_error_by_time=false"]
+    assert _walk_overlay(batch, off)["position_error_by_time"] is None
+
+
+def test_a_bin_the_runs_did_not_reach_takes_the_share_before_it():
+    """Pooling: a bin without exposure has no share (None) and its schedule carries the one
+    before it; 0 before the first measured."""
+    run = {
+        "extra": {
+            "position_error_by_time": {
+                "edges_s": [0.0, 10.0, 20.0, 40.0],
+                "wrong_zone": [[0.0, 0.0], [1.0, 4.0], [0.0, 0.0], [3.0, 6.0]],
+            }
+        }
+    }
+    pooled = primitives.pooled_position_error([run, run], 0.95)
+    assert pooled["wrong_zone"]["value"] == [None, 0.25, None, 0.5]
+    assert pooled["wrong_zone"]["count"] == [0.0, 2.0, 0.0, 6.0]
+    assert pooled["schedule"]["wrong_zone"] == [0.0, 0.25, 0.25, 0.5]
+    assert "spot_miss" not in pooled["schedule"]
+    assert primitives.pooled_position_error([{"extra": {}}], 0.95) is None
+
+
 def test_the_pooled_revisit_cv_and_its_geometric_reference():
     """Pooled over runs by summing counts, sums and squares, with a bootstrap interval over
     runs that holds the value and is the same on every call; the reference for independent

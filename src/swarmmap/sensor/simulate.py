@@ -131,8 +131,9 @@ class Simulation:
         self.events_buf = np.zeros((n * (n - 1) // 2 + 3 * n + 1, 3), dtype=np.int64)
         self._block = max(1, min(512, _BLOCK_DRAWS // max(n, 1)))
         self._b = self._block  # forces a draw on the first cycle
-        self.workers = [Memory(n_zones) for _ in range(n)]
-        self.database = Memory(n_zones)
+        # tau before the first cycle (t = 0): what a robot sees at its start is told on
+        self.workers = [Memory(n_zones, never=-1.0) for _ in range(n)]
+        self.database = Memory(n_zones, never=-1.0)
         self.trace = DatabaseTrace(scenario.n_objects)
         # First time every object has been known in its current zone at least once (not
         # necessarily all at the same time): the model's event "all N_s locations have been

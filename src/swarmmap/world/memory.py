@@ -50,17 +50,20 @@ def threshold(weights: Iterable[float]) -> float | None:
 
 
 class Memory:
-    """Weights w and time parameters tau over ``n_zones`` zones, all zero at the start.
+    """Weights w and time parameters tau over ``n_zones`` zones, w zero at the start.
 
     Times are in the caller's unit (the event backend uses steps, the sensor backend seconds);
-    only their order matters to the rules.
+    only their order matters to the rules. ``never``, the tau of an entry never updated, must
+    come before every time of the run, or rule 3 refuses what is told at that time: 0 before
+    the event backend's first step (1); the sensor backend, whose first control cycle is at
+    t = 0 s, passes -1.
     """
 
     __slots__ = ("tau", "w")
 
-    def __init__(self, n_zones: int) -> None:
+    def __init__(self, n_zones: int, never: float = 0.0) -> None:
         self.w: list[float] = [0.0] * n_zones
-        self.tau: list[float] = [0.0] * n_zones
+        self.tau: list[float] = [never] * n_zones
 
     @property
     def n_zones(self) -> int:
