@@ -90,6 +90,39 @@ def test_sightings_come_from_the_moves():
     assert stats.binomtest(int(seen), int(entries), see).pvalue > 1e-3
 
 
+@pytest.mark.parametrize("start_visit", [True, False])
+def test_a_robots_start_zone_is_a_visit(start_visit):
+    """event.start_visit: with see_given_crossing 1 and no move in the first step, every robot
+    placed in an occupied zone has sighted its object after step 1, recorded in that zone at
+    w = 99 (as a sensor robot placed there passes over its patch before it leaves); counted as
+    an entry of an occupied zone. Without it no robot has seen anything yet."""
+    over = (
+        "event.exploration=walk",
+        "event.crossings_per_step=0.000001",
+        "model.p_s_scale=0.000001",  # a crossing's P_s A / (c S_zone) <= 1 (unused: see_given)
+        "event.see_given_crossing=1",
+        f"event.start_visit={str(start_visit).lower()}",
+    )
+    placed = 0
+    for seed in range(12):
+        sim = simulation(overrides=over, comm="global", arena="square", n=4, seed=seed)
+        start = list(sim.walk.zone)
+        sim.start()
+        sim.env.run(until=1.99)
+        assert sim.walk.zone == start  # nobody moved
+        on = [z for z in start if sim.obj_at[z] >= 0]
+        placed += len(on)
+        for r, z in enumerate(start):
+            w = sim.workers[r].w
+            if start_visit and sim.obj_at[z] >= 0:
+                assert w[z] == 99.0
+            elif not start_visit:
+                assert not w.any()
+        assert sim.see_counts == ([len(on), len(on)] if start_visit else [0, 0])
+        assert sim.n_sighting == (len(on) if start_visit else 0)
+    assert placed >= 4
+
+
 def test_a_walk_run_is_reproducible():
     cfg = load_config(overrides=["event.exploration=walk", "event.crossings_per_step=2.0"])
     spec = RunSpec("event", "local", "small", 3, seed=11, replica=2)

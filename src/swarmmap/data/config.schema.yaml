@@ -290,6 +290,16 @@ properties:
           came from; the other moves choose among the other neighbours. null: the zone it came
           from is an option like any other. Measured by the calibration: the share of the
           sensor robots' zone changes that go back (docs/hierarchy.md).
+      start_visit:
+        type: boolean
+        default: true
+        description: >
+          With event.exploration walk: a robot's start zone is a visit like an entry. Over an
+          object the robot sees it in the first step with event.see_given_crossing, and
+          records it in the right zone (its odometry starts exact), as a sensor robot placed in
+          an occupied zone passes over its patch before it leaves (the sensor counts that visit
+          in P(see | crossing)). false: a robot's first chance to see comes with its first
+          entry.
       wrong_zone:
         type: number
         minimum: 0

@@ -23,7 +23,7 @@ read (docs/event-backend.md explains why the distribution of every output is unc
 ``event.plain`` schedules every crossing instead: the slow reference the tests compare with.
 ``event.exploration: walk`` replaces the per-zone crossing clocks with each robot's walk on the
 zone graph (:mod:`swarmmap.events.walk`), every move scheduled; sightings then come from the
-moves, as in the plain scheme.
+moves, as in the plain scheme, and (``event.start_visit``) from each robot's start zone.
 
 ``event.forgetting`` chooses where rule 2 fires (section 2.3, "crosses a location given by
 theta, rho"): ``zone``, on every crossing without detection of a zone with w > 0 (an occupied
@@ -128,6 +128,7 @@ class Simulation:
         # ... or both by the time since the start (world.position_error), and their counts
         self._by_time = check_schedule(opts["position_error_by_time"])
         self.position_error = Tally(EDGES_S if self._by_time is None else self._by_time["edges_s"])
+        self.start_visit = walk and bool(opts["start_visit"])
         self.local = scenario.comm == "local"
         self.forget_broadcast = not self.local and opts["global_forgetting"] == "broadcast"
         prim = scenario.primitives
@@ -631,6 +632,18 @@ class Simulation:
         self.cross(r, walk.move(r), step)
         self._timer(walk.next_move(r) + SIGHTING, self._on_move, r)
 
+    def _on_start_visit(self, ev: Timer) -> None:
+        """The walk's start zone is a visit (``event.start_visit``): over an object, robot r
+        sees it with the chance an entry does, in the first step, and records it in the right
+        zone (its odometry starts exact)."""
+        r, z = ev.payload
+        if self.obj_at[z] < 0 or self.ideal:
+            return
+        self.see_counts[1] += 1
+        if self._u_sense() < self._see[z]:
+            self.see_counts[0] += 1
+            self.sight(r, z, 1)
+
     def _on_spot_plain(self, ev: Timer) -> None:
         r, z = ev.payload
         self.spot_pass(r, z, int(ev.due))
@@ -680,6 +693,9 @@ class Simulation:
                         self._timer(g + CROSSING, self._on_spot_plain, (r, z))
         if self.walk is not None:
             self._base.fill(NEVER)
+            if self.start_visit:
+                for r, z in enumerate(self.walk.zone):
+                    self._timer(1 + SIGHTING, self._on_start_visit, (r, z))
             for r in range(n):
                 self._timer(self.walk.next_move(r) + SIGHTING, self._on_move, r)
         if self.ideal or not self.explicit:

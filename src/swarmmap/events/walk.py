@@ -30,7 +30,9 @@ per ring, the revisit gaps and the first-entry times of its moves, on its contin
 and at the end the (robot, zone) pairs never entered (:meth:`Walk.sweep_counts`).
 
 The start zone is drawn with probability proportional to its area (a robot placed uniformly on
-the floor) and counts as crossed once, as a sensor robot counts the zone it starts in.
+the floor) and counts as crossed once, as a sensor robot counts the zone it starts in. With
+``event.start_visit`` the simulation makes that start a visit that can see the zone's object
+in the first step (docs/event-backend.md, "The exploration walk").
 """
 
 from __future__ import annotations
