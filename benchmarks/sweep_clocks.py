@@ -2,15 +2,18 @@
 
     .venv/bin/python benchmarks/sweep_clocks.py --arena square --robots 1 2 4 \\
         [--objects 4] [--law FIRST_ENTRY FIRST_ENTRY_CV REVISIT_CV] \\
-        [--rates results/quick/calibration/rates.yaml] [--runs 3000] [--seed 5]
+        [--rates results/quick/calibration/rates.yaml] [--runs 3000] [--seed 5] \\
+        [--no-start-visit]
 
 The time [steps] until every one of ``--objects`` objects (in distinct, uniformly drawn usable
 zones) has been sighted by some robot, with nothing else of the process (no database, no
 threshold H, no radio): once by the event backend's exploration walk itself
 (:class:`swarmmap.events.walk.Walk`, each entry of an occupied zone seeing its object with the
-zone's P(see | crossing)), once by independent clocks per (robot, zone) drawn from the
-phase-type laws the analytic ``simulated`` variant assumes (:mod:`swarmmap.analytic.sweep`,
-``--law``, default: the calibration's ``model.sweep`` for the arena). Both read the arena's
+zone's P(see | crossing), and a robot's start zone a visit seen in step 1 unless
+``--no-start-visit``: ``event.start_visit``), once by independent clocks per (robot, zone)
+drawn from the phase-type laws the analytic ``simulated`` variant assumes
+(:mod:`swarmmap.analytic.sweep`, ``--law``, default: the calibration's ``model.sweep`` for the
+arena; a robot starting in a zone with its area share). Both read the arena's
 calibrated event overlay with the position error off. The difference is what the variant's
 independence of the clocks costs, apart from the rest of its chain.
 """
@@ -38,6 +41,10 @@ from analytic_reference import first_sighting_steps
 def _walk_time(zones, n, objs, see, ev, rng) -> float:
     walk = Walk(zones, n, ev["crossings_per_step"], ev.get("walk_follow"), ev.get("walk_back"), rng)
     first = dict.fromkeys(int(z) for z in objs)
+    if ev["start_visit"]:  # a start zone is a visit, seen in step 1
+        for z in walk.zone:
+            if z in first and first[z] is None and rng.random() < see[z]:
+                first[z] = 1.0
     clock = [walk.next_time(r) for r in range(n)]
     while any(v is None for v in first.values()):
         r = int(np.argmin(clock))
@@ -56,12 +63,14 @@ def main() -> None:
     ap.add_argument("--law", type=float, nargs=3, default=None)
     ap.add_argument("--rates", default="results/quick/calibration/rates.yaml")
     ap.add_argument("--runs", type=int, default=3000)
+    ap.add_argument("--no-start-visit", action="store_true")
     ap.add_argument("--seed", type=int, default=5)
     args = ap.parse_args()
     with open(args.rates) as fh:
         cal = yaml.safe_load(fh)
     base = calibrated_config(load_config(), cal, args.arena, "event")
-    cfg = validate(apply_overrides(base, ["event.wrong_zone=0", "event.spot_miss=0"]))
+    off = ["event.start_visit=false"] if args.no_start_visit else []
+    cfg = validate(apply_overrides(base, ["event.wrong_zone=0", "event.spot_miss=0", *off]))
     ar = arena_from_config(args.arena, cfg)
     pr = primitives(ar, constants_from_config(cfg))
     proc = simulated.process_from_config(cfg, ar, pr, "global", 1, args.objects)
@@ -72,7 +81,8 @@ def main() -> None:
     s, _ = proc.occupied_rates()
     see = np.zeros(ar.zones.n_zones)
     cross = np.zeros(ar.zones.n_zones)
-    see[usable], cross[usable] = s / proc.cross, proc.cross
+    start = np.zeros(ar.zones.n_zones)
+    see[usable], cross[usable], start[usable] = s / proc.cross, proc.cross, proc.start_shares()
     rng = np.random.default_rng(args.seed)
     print(f"law: first entry {law[0]:.3f}, its CV {law[1]:.3f}, revisit CV {law[2]:.3f}")
     print("| robots | walk [steps] | independent clocks [steps] | clocks vs walk |")
@@ -88,6 +98,7 @@ def main() -> None:
                     phases(1.0 / cross[z], law[2]),
                     np.full(n, see[z]),
                     rng,
+                    np.full(n, start[z]),
                 ).min()
                 for z in objs
             ]

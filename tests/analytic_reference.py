@@ -231,12 +231,16 @@ def first_sighting_steps(
     revisit: tuple[np.ndarray, np.ndarray],
     see: np.ndarray,
     rng: np.random.Generator,
+    start: np.ndarray | None = None,
 ) -> np.ndarray:
     """The step (1-based: time (t - 1, t] is step t) of a robot's first sighting of a zone on
     a continuous clock: the first entry drawn from ``first`` (alpha, T), then revisits from
     ``revisit`` until an entry sees the object with probability ``see`` (an array: its shape is
-    the draws')."""
+    the draws'). ``start`` (the draws' shape): the chance that the robot starts in the zone,
+    its start then a visit at time 0 (seen in step 1) in place of the first entry."""
     clock = phase_type_draws(*first, see.shape, rng)
+    if start is not None:
+        clock[rng.random(see.shape) < start] = 0.0
     seen = rng.random(see.shape) < see
     while not seen.all():
         miss = ~seen

@@ -295,9 +295,8 @@ def test_the_compiled_transient_is_the_plain_one(sweep):
     against LocalZones.robots_step and apply, each step's robot chain built by hand."""
     config = validate(apply_overrides(CONFIG, SWEEP)) if sweep else CONFIG
     proc, _ = _process("local", "small", 12, 4, config=config)
-    s, f = proc.occupied_rates()
-    kinds = np.unique(np.stack([s, f, proc.cross]), axis=1)
-    first = proc.first_hazard(kinds[2], kinds[0])
+    kinds, _ = proc.zone_kinds()
+    first = proc.first_hazard(kinds)
     assert (first is not None) == sweep
     assert first is None or len(first) > 60  # the 60 steps below are the sweep's head
     zones = sim.occupied_zones(proc, kinds[0], kinds[1], first)

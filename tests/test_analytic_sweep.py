@@ -68,25 +68,31 @@ def test_the_hazard_settles_at_its_chains_slowest_rate(law, cross, see):
     1 - e^lambda, lambda the generator's largest eigenvalue; as it does for a sighting rate of
     1e-10 a step."""
     h = first_sighting_hazard(law, np.array([cross]), np.array([see]))[:, 0]
-    _, q = sweep._first_sighting_chain(law, cross, see)
+    *_, q = sweep._first_sighting_chain(law, cross, see)
     settled = -math.expm1(float(np.max(np.linalg.eigvals(q).real)))
     assert (h >= 0.0).all()
     assert h[-1] == pytest.approx(settled, rel=1e-4, abs=0.0)
 
 
-@pytest.mark.parametrize(("cross", "see"), [(0.05, 0.5), (0.17, 0.9)])
-def test_the_hazard_gives_the_first_sightings_law(cross, see):
+@pytest.mark.parametrize(
+    ("cross", "see", "start"),
+    [(0.05, 0.5, 0.0), (0.17, 0.9, 0.0), (0.17, 0.9, 0.0625), (0.05, 0.5, 0.3)],
+)
+def test_the_hazard_gives_the_first_sightings_law(cross, see, start):
     """S(t) = prod (1 - h) against 40 000 draws of the first sighting's step, each drawn
-    jump by jump on its continuous clock (tests/analytic_reference.py): within the DKW band at
-    level 1e-3 at every step."""
-    h = first_sighting_hazard(LAW, np.array([cross]), np.array([see]))[:, 0]
+    jump by jump on its continuous clock (tests/analytic_reference.py), the robot starting in
+    the zone with ``start`` (its start a visit, event.start_visit): within the DKW band at
+    level 1e-3 at every step; and step 1's hazard holds the start's sightings."""
+    h = first_sighting_hazard(LAW, np.array([cross]), np.array([see]), np.array([start]))[:, 0]
     n = 40_000
     steps = first_sighting_steps(
         phases(LAW.first_entry / cross, LAW.first_entry_cv),
         phases(1.0 / cross, LAW.revisit_cv),
         np.full(n, see),
         np.random.default_rng(3),
+        np.full(n, start),
     )
+    assert h[0] >= start * see
     horizon = int(np.quantile(steps, 0.999))
     hz = np.concatenate([h, np.full(max(0, horizon - len(h)), h[-1])])[:horizon]
     model = np.cumprod(1.0 - hz)
@@ -101,9 +107,8 @@ def test_the_global_chain_steps_the_sweeps_hazard():
     """GlobalZones.run with the sweep: each step's whole kernel (its sub-step kernel raised to
     N_r) applied to the distribution by hand; the non-knowers' rate moves only where w = 0."""
     proc, _ = _process("global", "square", 3, 4)
-    s, f = proc.occupied_rates()
-    kinds = np.unique(np.stack([s, f, proc.cross]), axis=1)
-    first = proc.first_hazard(kinds[2], kinds[0])
+    kinds, _ = proc.zone_kinds()
+    first = proc.first_hazard(kinds)
     gz = sim.global_zones(proc, kinds[0], kinds[1], first=first)
     one = gz._sub_kernel(first[0])
     np.testing.assert_allclose(one.sum(axis=2), 1.0, atol=1e-12)
@@ -161,13 +166,14 @@ def test_the_learning_time_with_a_sweep_matches_its_process(n_robots, bound):
     """Four objects, small arena: the variant against the step-by-step Monte Carlo of its
     process in which each robot's first sighting of each object's zone is drawn on its
     continuous clock from the sweep's law (tests/analytic_reference.first_sighting_steps), the
-    later sightings at s; 2000 runs, within the relative ``bound`` (measured -3.1 % and
-    -9.1 %; without the sweep the levels cost -8.7 % at 3 robots)."""
+    later sightings at s, a robot's start zone a visit (event.start_visit); 2000 runs, within
+    the relative ``bound`` (measured -4.5 % and -7.3 %; without the sweep the levels cost
+    -8.7 % at 3 robots)."""
     proc, pr = _process("local", "small", n_robots, 4)
     s, f = proc.occupied_rates()
     zones = sim.occupied_zones(proc, s, f)
     model = sim.simulated_learning_time(proc).mean_steps
-    cross, see = proc.cross, s / proc.cross
+    cross, see, start = proc.cross, s / proc.cross, proc.start_shares()
 
     def first_step(pick, rng):
         c = cross[pick]
@@ -179,6 +185,7 @@ def test_the_learning_time_with_a_sweep_matches_its_process(n_robots, bound):
                 phases(1.0 / value, LAW.revisit_cv),
                 see[pick][at],
                 rng,
+                start[pick][at],
             )
         return steps
 

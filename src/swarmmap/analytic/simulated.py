@@ -127,7 +127,9 @@ class Process:
     position error (``event.wrong_zone``, ``event.spot_miss``: docs/model.md, section 11);
     ``sweep`` the robots' sweep (``model.sweep``, with ``event.exploration`` walk; None:
     independent crossings); ``by_time`` the position error by the time since the start
-    (``event.position_error_by_time``, in place of the two shares; :meth:`over`).
+    (``event.position_error_by_time``, in place of the two shares; :meth:`over`); ``start`` per
+    usable zone the chance that a robot starts in it, its start a visit
+    (``event.start_visit``; None: no start visit).
     """
 
     def over(self, until_s: float) -> Process:
@@ -159,6 +161,7 @@ class Process:
     spot_miss: float = 0.0
     sweep: SweepLaw | None = None
     by_time: Mapping[str, Any] | None = None
+    start: FloatArray | None = None
 
     def occupied_rates(self) -> tuple[FloatArray, FloatArray]:
         """(s, f) per usable zone holding an object: a sighting recorded in the zone (a share
@@ -169,13 +172,32 @@ class Process:
         f = unseen if self.forgetting == "zone" else unseen * self.spot_miss
         return self.sight * (1.0 - self.wrong_zone), f
 
-    def first_hazard(self, cross: FloatArray, s: FloatArray) -> FloatArray | None:
-        """(T, K) the first sighting's hazard of zones of kinds crossed with ``cross`` and
-        sighted with ``s`` a step (:func:`~swarmmap.analytic.sweep.first_sighting_hazard`),
-        or None without a sweep."""
+    def zone_kinds(self) -> tuple[FloatArray, FloatArray]:
+        """(rows s, f, cross, start, see of every kind of occupied zone, each kind's number of
+        usable zones): the zones lumped by every rate their chains read (:meth:`occupied_rates`,
+        the crossing, the start's chance and its visit's sighting)."""
+        s_z, f_z = self.occupied_rates()
+        return np.unique(
+            np.stack([s_z, f_z, self.cross, self.start_shares(), self.see]),
+            axis=1,
+            return_counts=True,
+        )
+
+    def start_shares(self) -> FloatArray:
+        """Per usable zone, the chance that a robot starts in it, its start a visit (0
+        without ``start``)."""
+        return np.zeros_like(self.cross) if self.start is None else self.start
+
+    def first_hazard(self, kinds: FloatArray) -> FloatArray | None:
+        """(T, K) the first sighting's hazard of the ``kinds`` (:meth:`zone_kinds`): zones
+        crossed with ``cross`` and sighted with ``s`` a step, a robot starting in one with
+        ``start`` and its start visit seeing with ``see``, recorded in the right zone (the
+        odometry starts exact) (:func:`~swarmmap.analytic.sweep.first_sighting_hazard`), or
+        None without a sweep."""
         if self.sweep is None:
             return None
-        return first_sighting_hazard(self.sweep, cross, s / cross)
+        s, _, cross, start, see = kinds
+        return first_sighting_hazard(self.sweep, cross, s / cross, start, see)
 
     def empty_rate(self) -> FloatArray:
         """Rule 2's rate on an empty zone: its crossings (zone) or spot passes (spot)."""
@@ -285,9 +307,17 @@ def process_from_config(
             spot_miss if by_time is None else misses,
             "0 with event.forgetting zone (a miss of a spot's pass)",
         )
+    sweep = _sweep_law(config, options)
+    # a robot placed uniformly on the floor (events.walk); its start zone a visit
+    start = (
+        (np.asarray(arena.zones.areas_m2) / float(np.sum(arena.zones.areas_m2)))[usable]
+        if sweep is not None and options.get("start_visit", True)
+        else None
+    )
     return Process(
         by_time=by_time,
-        sweep=_sweep_law(config, options),
+        sweep=sweep,
+        start=start,
         comm=comm,
         n_robots=n_robots,
         n_objects=n_objects,
@@ -957,12 +987,11 @@ def global_zones(
 def static_chains(pr: Process) -> tuple[FloatArray, Any]:
     """(zone-kind shares, run(levels) -> Transient) of the occupied zones from nothing known,
     the robots sweeping from their start (:meth:`Process.first_hazard`)."""
-    s_z, f_z = pr.occupied_rates()
-    kinds, counts = np.unique(np.stack([s_z, f_z, pr.cross]), axis=1, return_counts=True)
+    kinds, counts = pr.zone_kinds()
     n_k = kinds.shape[1]
     weights = counts / counts.sum()
     g = len(GRID)
-    first = pr.first_hazard(kinds[2], kinds[0])
+    first = pr.first_hazard(kinds)
     if pr.comm == "local":
         zones = occupied_zones(pr, kinds[0], kinds[1], first)
         r0 = np.zeros((n_k, 2, N_ROBOT_STATES))

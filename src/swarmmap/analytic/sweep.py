@@ -76,10 +76,13 @@ def phases(mean: float, cv: float) -> tuple[FloatArray, FloatArray]:
     return np.array([p1, 1.0 - p1]), np.diag(-rates)
 
 
-def _first_sighting_chain(law: SweepLaw, cross: float, see: float) -> tuple[FloatArray, FloatArray]:
-    """(initial distribution, generator) of a robot's clock until it sights the object of a
-    zone crossed with probability ``cross`` a step, each crossing seeing it with ``see``; the
-    sighting is the chain's only exit (the generator's rows sum to minus its rate)."""
+def _first_sighting_chain(
+    law: SweepLaw, cross: float, see: float
+) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """(initial distribution, a revisit's initial distribution, generator) of a robot's clock
+    until it sights the object of a zone crossed with probability ``cross`` a step, each
+    crossing seeing it with ``see``; the sighting is the chain's only exit (the generator's
+    rows sum to minus its rate)."""
     revisit = 1.0 / cross
     a_first, t_first = phases(law.first_entry * revisit, law.first_entry_cv)
     a_re, t_re = phases(revisit, law.revisit_cv)
@@ -90,32 +93,50 @@ def _first_sighting_chain(law: SweepLaw, cross: float, see: float) -> tuple[Floa
     # an entry that does not see the object starts the next revisit
     q[:n1, n1:] += (1.0 - see) * np.outer(-t_first.sum(axis=1), a_re)
     q[n1:, n1:] += (1.0 - see) * np.outer(-t_re.sum(axis=1), a_re)
-    return np.concatenate([a_first, np.zeros(n2)]), q
+    return np.concatenate([a_first, np.zeros(n2)]), np.concatenate([np.zeros(n1), a_re]), q
 
 
-def first_sighting_hazard(law: SweepLaw, cross: FloatArray, see: FloatArray) -> FloatArray:
+def first_sighting_hazard(
+    law: SweepLaw,
+    cross: FloatArray,
+    see: FloatArray,
+    start: FloatArray | None = None,
+    start_see: FloatArray | None = None,
+) -> FloatArray:
     """(T, K): per step t = 1..T and kind k, P(a robot sights the object in step t | it has
     not before), for zones crossed with ``cross`` [k] a step and seen with ``see`` [k] a
     crossing; from step T on the chains take it at its last value.
+
+    ``start`` [k]: the chance that the robot starts in the zone (``event.start_visit``). Its
+    start is then a visit, which sights the object in step 1 with ``start_see`` [k] (default
+    ``see``); if it does not, the robot's next entry of the zone is a revisit. The first
+    entry's law is that of the other zones (the calibration measures it over first entries by
+    a crossing).
 
     A step's hazard is the mass the step's transition moves into the sighting (the generator
     with the sighting as an absorbing state), not 1 - S(t) / S(t - 1), which cancels to 0
     while an Erlang first entry has hardly begun; the hazard has settled once it is positive
     and two successive steps changed it by less than 1e-9 relative (one could be a turn of
     the oscillation that even revisits give it)."""
+    see = np.atleast_1d(see)
+    start = np.zeros_like(see) if start is None else np.atleast_1d(start)
+    start_see = see if start_see is None else np.atleast_1d(start_see)
     out = []
-    for c, s in zip(np.atleast_1d(cross), np.atleast_1d(see), strict=True):
-        alpha, q = _first_sighting_chain(law, float(c), float(s))
+    for c, s, a, a_see in zip(np.atleast_1d(cross), see, start, start_see, strict=True):
+        alpha, again, q = _first_sighting_chain(law, float(c), float(s))
         n = len(alpha)
         full = np.zeros((n + 1, n + 1))
         full[:n, :n] = q
         full[:n, n] = -q.sum(axis=1)
         step = expm(full)
         stay, sighted = step[:n, :n], step[:n, n]
-        v, calm = alpha, 0
+        # mass: the start's visit sights (step 1), misses (a revisit next), or no start here
+        v = (1.0 - a) * alpha + a * (1.0 - a_see) * again
+        at_start, calm = a * a_see, 0
         rows: list[float] = []
         while True:
-            h = float(v @ sighted)
+            h = at_start + float(v @ sighted)
+            at_start = 0.0
             if rows:
                 calm = calm + 1 if h > 0.0 and abs(h - rows[-1]) <= _SETTLED * h else 0
             rows.append(h)
