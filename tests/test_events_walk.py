@@ -15,6 +15,7 @@ from scipy import stats
 from _events_helpers import scenario, simulation, spec
 from swarmmap.config import load_config
 from swarmmap.errors import ConfigError
+from swarmmap.events import kernels
 from swarmmap.events.walk import Walk
 from swarmmap.events.zones import zone_rates
 from swarmmap.run.experiment import RunSpec, run
@@ -121,6 +122,34 @@ def test_a_robots_start_zone_is_a_visit(start_visit):
         assert sim.see_counts == ([len(on), len(on)] if start_visit else [0, 0])
         assert sim.n_sighting == (len(on) if start_visit else 0)
     assert placed >= 4
+
+
+def test_the_robots_that_see_at_their_start_jam_each_other():
+    """Every robot starts at one instant: under global communication with a jamming window
+    shorter than the step, the robots that see at their start broadcast in step 1's first
+    window, so that the database hears a start sighting only when it is the only one (as
+    the sensor robots' first control cycle), and later windows are drawn again."""
+    over = (
+        "event.exploration=walk",
+        "event.crossings_per_step=0.000001",
+        "model.p_s_scale=0.000001",
+        "event.see_given_crossing=1",
+        "event.jamming_window_s=0.01",
+        "event.global_forgetting=none",
+    )
+    seen = {0: 0, 1: 0, 2: 0}
+    for seed in range(40):
+        sim = simulation(overrides=over, comm="global", arena="square", n=2, seed=seed)
+        start = list(sim.walk.zone)
+        sim.start()
+        sim.env.run(until=1.99)
+        sighters = sum(sim.obj_at[z] >= 0 for z in start)
+        seen[min(sighters, 2)] += 1
+        heard = int((sim.database.w > 0).sum())
+        assert heard == (1 if sighters == 1 else 0), (seed, start, sighters, heard)
+        assert sim.n_jammed == (2 if sighters == 2 else 0)
+        assert (sim._scratch[kernels.S_PINNED] == -1).all()
+    assert seen[1] > 0 and seen[2] > 0
 
 
 def test_a_walk_run_is_reproducible():

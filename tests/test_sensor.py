@@ -441,3 +441,20 @@ def test_missing_pymunk_is_one_line_exit_2():
     assert "pymunk" in lines[0]
     assert "pip install" in lines[0]
     assert proc.stdout == ""
+
+
+def test_a_sighting_in_the_first_control_cycle_reaches_the_database():
+    """A robot placed on a patch sees it in the first cycle, at t = 0; rule 3 takes what is
+    told only when it is newer than the entry, so the memories start before it (tau = -1):
+    one robot under global communication, every right-zone sighting of a run of two cycles is
+    known to the database (a Memory started at tau = 0 refuses a message of t = 0)."""
+    assert not Memory(4).hear(1, 99.0, 0.0)
+    assert Memory(4, never=-1.0).hear(1, 99.0, 0.0)
+    cfg = load_config()
+    started = 0
+    for i in range(40):
+        out = run(RunSpec("sensor", "global", "square", 1, duration_s=0.05, seed=8, replica=i), cfg)
+        seen = out["extra"]["sightings"]["right_zone"]
+        started += seen
+        assert out["series"]["correct"][-1] == seen
+    assert started >= 4

@@ -106,6 +106,10 @@ step's first broadcast was queued; too few draws left to start (``counts[C_NEED]
 and nothing was done)."""
 P_ROBOT, P_ZONE, P_W, P_TAU = 0, 1, 2, 3
 """Columns of ``pending``: the step's broadcasts (robot, zone, w, tau), in order."""
+S_PINNED, S_ROWS = 8, 9
+"""Row of the radio's ``scratch`` holding each robot's pinned jamming window of the step (-1:
+drawn; the robots that see at their start broadcast at one instant, ``event.start_visit``),
+and the rows of ``scratch``."""
 
 
 @numba.njit(cache=True, inline="always")
@@ -335,11 +339,13 @@ def radio_local(
     (:mod:`swarmmap.events.radio`): a robot within range of exactly one broadcaster of a jamming
     window, and not broadcasting itself in that window, hears its messages in order (settle,
     then rule 3); the others within range lose them. ``slots``: the step's jamming windows
-    (1: the whole step is one, and no draw is made). ``scratch`` is (8, robots) of work space.
+    (1: the whole step is one, and no draw is made). ``scratch`` is (9, robots) of work space,
+    its last row each robot's pinned window (-1: drawn; :data:`S_PINNED`).
     Returns ``LOW`` or ``NEED``."""
     n = wt.shape[1]
     m = counts[C_PENDING]
-    senders, n_msgs, reach_n, reach_from, reach_msgs, slot, group, window = scratch
+    senders, n_msgs, reach_n, reach_from, reach_msgs, slot, group, window = scratch[:S_PINNED]
+    pinned = scratch[S_PINNED]
     n_msgs[:] = 0
     n_senders = 0
     for k in range(m):
@@ -358,7 +364,12 @@ def radio_local(
     counts[C_SENDING] += n_senders
     slot[:] = -1
     for s in range(n_senders):
-        window[s] = slot_of(_draw(draws, counts, 1, C_UNIFORM), slots) if windowed else 0
+        if not windowed:
+            window[s] = 0
+        elif pinned[senders[s]] >= 0:
+            window[s] = pinned[senders[s]]
+        else:
+            window[s] = slot_of(_draw(draws, counts, 1, C_UNIFORM), slots)
         slot[senders[s]] = window[s]
     order = np.argsort(window[:n_senders], kind="mergesort")  # by window, stable
     i = 0
@@ -403,8 +414,9 @@ def _heard_global(draws, counts, pending, scratch, m, slots):
     heard, and how many broadcasting robots were jammed: with one jamming window (``slots``
     <= 1, no draw) all of them if exactly one robot broadcasts, else none; with several, each
     broadcasting robot's window is drawn, and a robot alone in its window is heard, window after
-    window."""
+    window (a pinned window, ``scratch[S_PINNED]``, is not drawn)."""
     slot = scratch[5]
+    pinned = scratch[S_PINNED]
     slot[:] = -1
     if slots <= 1.0:
         if sole_broadcaster(pending[:, P_ROBOT], m) >= 0:
@@ -420,7 +432,9 @@ def _heard_global(draws, counts, pending, scratch, m, slots):
     for k in range(m):
         b = int(pending[k, P_ROBOT])
         if slot[b] < 0:
-            slot[b] = slot_of(_draw(draws, counts, 1, C_UNIFORM), slots)
+            slot[b] = (
+                pinned[b] if pinned[b] >= 0 else slot_of(_draw(draws, counts, 1, C_UNIFORM), slots)
+            )
             n_senders += 1
     n_robots = slot.shape[0]
     jammed = 0

@@ -171,7 +171,8 @@ class Simulation:
         # The step's broadcasts: each robot sees at most every object, and (global
         # communication) forgets at most every zone, in one step.
         self._pending = np.zeros((n * (self.n_objects + nz) + 1, 4))
-        self._scratch = np.zeros((8, n), dtype=np.int64)  # the radio kernels' work space
+        self._scratch = np.zeros((kernels.S_ROWS, n), dtype=np.int64)  # the radio's work space
+        self._scratch[kernels.S_PINNED] = -1
         self._inv_c = inverse_rate(prim.p_c)
         # Jamming windows per step (events.radio): 1, the whole step, unless a shorter
         # event.jamming_window_s cuts it.
@@ -635,13 +636,19 @@ class Simulation:
     def _on_start_visit(self, ev: Timer) -> None:
         """The walk's start zone is a visit (``event.start_visit``): over an object, robot r
         sees it with the chance an entry does, in the first step, and records it in the right
-        zone (its odometry starts exact)."""
+        zone (its odometry starts exact). Every robot starts at one instant, so the robots
+        that see at their start broadcast in one jamming window, step 1's first: with a
+        window shorter than the step, two of them jam each other as the sensor robots' first
+        control cycle does."""
         r, z = ev.payload
         if self.obj_at[z] < 0 or self.ideal:
             return
         self.see_counts[1] += 1
         if self._u_sense() < self._see[z]:
             self.see_counts[0] += 1
+            self.position_error.add("wrong_zone", self._mid_s(1), 0, 1)  # as the sensor counts it
+            # every robot's start is one instant, the step's first jamming window
+            self._scratch[kernels.S_PINNED, r] = 0
             self.sight(r, z, 1)
 
     def _on_spot_plain(self, ev: Timer) -> None:
@@ -652,6 +659,7 @@ class Simulation:
 
     def _on_radio(self, ev: Timer) -> None:
         self.resolve_radio(ev.payload)
+        self._scratch[kernels.S_PINNED] = -1  # the start's window is step 1's only
 
     def _on_meeting(self, ev: Timer) -> None:
         i, j = ev.payload
