@@ -149,7 +149,8 @@ def test_the_robots_that_see_at_their_start_jam_each_other():
         assert heard == (1 if sighters == 1 else 0), (seed, start, sighters, heard)
         assert sim.n_jammed == (2 if sighters == 2 else 0)
         assert (sim._scratch[kernels.S_PINNED] == -1).all()
-    assert seen[1] > 0 and seen[2] > 0
+    assert seen[1] > 0
+    assert seen[2] > 0
 
 
 def test_a_walk_run_is_reproducible():
