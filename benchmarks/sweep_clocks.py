@@ -70,7 +70,8 @@ def main() -> None:
         cal = yaml.safe_load(fh)
     base = calibrated_config(load_config(), cal, args.arena, "event")
     off = ["event.start_visit=false"] if args.no_start_visit else []
-    cfg = validate(apply_overrides(base, ["event.wrong_zone=0", "event.spot_miss=0", *off]))
+    no_error = ["event.wrong_zone=0", "event.spot_miss=0", "event.position_error_by_time=null"]
+    cfg = validate(apply_overrides(base, [*no_error, *off]))
     ar = arena_from_config(args.arena, cfg)
     pr = primitives(ar, constants_from_config(cfg))
     proc = simulated.process_from_config(cfg, ar, pr, "global", 1, args.objects)

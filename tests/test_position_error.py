@@ -40,6 +40,7 @@ def test_the_schedule_is_checked_and_one_share_fills_every_bin():
         ({**SCHEDULE, "edges_s": [0.0, 30.0, 10.0]}, "edges_s"),
         ({**SCHEDULE, "wrong_zone": [0.0, 0.2]}, "wrong_zone"),
         ({**SCHEDULE, "spot_miss": [0.3, 1.5, 0.0]}, "spot_miss"),
+        ({**SCHEDULE, "edges_s": [0.0, float("nan"), 30.0]}, "edges_s"),
     ):
         with pytest.raises(ConfigError, match=rf"event\.position_error_by_time\.{field}"):
             check_schedule(bad)
@@ -116,6 +117,14 @@ def test_the_variant_averages_the_shares_over_its_learning_time():
     ).mean_s
     assert low < got < high
     again = sim.simulated_learning_time(proc.over(got)).mean_s
-    assert again == pytest.approx(got, rel=0.02)
+    assert again == pytest.approx(got, rel=1e-3)
+    steep = (
+        "{edges_s: [0, 10, 20, 40], wrong_zone: [0, 0.1, 0.5, 0.9], spot_miss: [0, 0.2, 0.8, 1]}"
+    )
+    proc = _variant([f"event.position_error_by_time={steep}"])
+    got = sim.simulated_learning_time(proc).mean_s
+    assert sim.simulated_learning_time(proc.over(got)).mean_s == pytest.approx(got, rel=1e-3)
+    with pytest.raises(ConfigError, match=r"event\.wrong_zone"):
+        _variant(["event.wrong_zone=0.1", f"event.position_error_by_time={rising}"])
     with pytest.raises(ConfigError, match=r"event\.position_error_by_time\.spot_miss"):
         _variant(["event.forgetting=zone", f"event.position_error_by_time={rising}"])

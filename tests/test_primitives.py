@@ -139,8 +139,9 @@ def test_the_exploration_walks_shares_are_recovered():
 def test_the_position_errors_effects_are_recovered():
     """A wrong-zone share and a spot miss fed to the event backend's walk (spot forgetting)
     come back from the calibration's measurement within their intervals, and the calibration's
-    walk overlay feeds them back (and drops both with ``beyond.calibration.position_error:
-    false``)."""
+    walk overlay feeds them back as constant shares with
+    ``beyond.calibration.position_error_by_time: false`` (and drops both with
+    ``beyond.calibration.position_error: false``)."""
     wrong, miss = 0.2, 0.3
     p, batch = _walk_measured(
         "event.forgetting=spot",
@@ -155,7 +156,12 @@ def test_the_position_errors_effects_are_recovered():
     measured = {"wrong_zone": "sighting_wrong_zone", "spot_miss": "spot_miss"}
     for fed in ("true", "false"):
         event = _walk_overlay(
-            batch, ["event.forgetting=spot", f"beyond.calibration.position_error={fed}"]
+            batch,
+            [
+                "event.forgetting=spot",
+                f"beyond.calibration.position_error={fed}",
+                "beyond.calibration.position_error_by_time=false",  # the constant shares
+            ],
         )
         for key, name in measured.items():
             expected = p[name]["value"] if fed == "true" else 0.0
@@ -185,6 +191,7 @@ def test_the_position_error_by_time_is_recovered():
         assert pooled["schedule"][effect] == d["value"]
     on = _walk_overlay(batch, ["event.forgetting=spot"])
     assert on["position_error_by_time"] == pooled["schedule"]
+    assert on["wrong_zone"] == on["spot_miss"] == 0.0  # the schedule in place of the shares
     cfg = load_config(overrides=["event.forgetting=spot"])
     doc = calibration.write_rates([batch], cfg, "/dev/null")
     via_set = load_config(overrides=doc["arenas"]["square"]["overrides"]["event"])

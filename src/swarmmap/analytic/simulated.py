@@ -77,7 +77,7 @@ from swarmmap.analytic.known_at_once import (
 from swarmmap.analytic.sweep import SweepLaw, first_sighting_hazard
 from swarmmap.errors import ConfigError, SwarmmapError
 from swarmmap.world.geometry import Arena, Primitives
-from swarmmap.world.position_error import check_schedule, mean_share
+from swarmmap.world.position_error import check_alone, mean_share
 
 __all__ = [
     "GRID",
@@ -132,18 +132,6 @@ class Process:
     (``event.start_visit``; None: no start visit).
     """
 
-    def over(self, until_s: float) -> Process:
-        """The process with the two shares of ``by_time`` averaged over [0, ``until_s``]
-        (``inf``: the settled shares of the last bin); itself without ``by_time``."""
-        if self.by_time is None:
-            return self
-        return dataclasses.replace(
-            self,
-            wrong_zone=mean_share(self.by_time, "wrong_zone", until_s),
-            spot_miss=mean_share(self.by_time, "spot_miss", until_s),
-            by_time=None,
-        )
-
     comm: str
     n_robots: int
     n_objects: int
@@ -163,6 +151,18 @@ class Process:
     by_time: Mapping[str, Any] | None = None
     start: FloatArray | None = None
 
+    def over(self, until_s: float) -> Process:
+        """The process with the two shares of ``by_time`` averaged over [0, ``until_s``]
+        (``inf``: the settled shares of the last bin); itself without ``by_time``."""
+        if self.by_time is None:
+            return self
+        return dataclasses.replace(
+            self,
+            wrong_zone=mean_share(self.by_time, "wrong_zone", until_s),
+            spot_miss=mean_share(self.by_time, "spot_miss", until_s),
+            by_time=None,
+        )
+
     def occupied_rates(self) -> tuple[FloatArray, FloatArray]:
         """(s, f) per usable zone holding an object: a sighting recorded in the zone (a share
         ``wrong_zone`` of them goes to a neighbour), and rule 2 there: a crossing without
@@ -173,15 +173,15 @@ class Process:
         return self.sight * (1.0 - self.wrong_zone), f
 
     def zone_kinds(self) -> tuple[FloatArray, FloatArray]:
-        """(rows s, f, cross, start, see of every kind of occupied zone, each kind's number of
-        usable zones): the zones lumped by every rate their chains read (:meth:`occupied_rates`,
-        the crossing, the start's chance and its visit's sighting)."""
+        """(rows s, f, cross, and with a sweep start and see, of every kind of occupied zone;
+        each kind's number of usable zones): the zones lumped by every rate their chains read
+        (:meth:`occupied_rates`, the crossing, and the first sighting's start chance and its
+        visit's sighting)."""
         s_z, f_z = self.occupied_rates()
-        return np.unique(
-            np.stack([s_z, f_z, self.cross, self.start_shares(), self.see]),
-            axis=1,
-            return_counts=True,
-        )
+        rows = [s_z, f_z, self.cross]
+        if self.sweep is not None:  # the first sighting's hazard reads the start's too
+            rows += [self.start_shares(), self.see]
+        return np.unique(np.stack(rows), axis=1, return_counts=True)
 
     def start_shares(self) -> FloatArray:
         """Per usable zone, the chance that a robot starts in it, its start a visit (0
@@ -299,7 +299,7 @@ def process_from_config(
     if global_forgetting not in ("broadcast", "none"):
         raise ConfigError("event.global_forgetting", global_forgetting, "one of broadcast, none")
     spot_miss = float(options.get("spot_miss", 0.0))
-    by_time = check_schedule(options.get("position_error_by_time"))
+    by_time = check_alone(options)
     misses = [spot_miss] if by_time is None else by_time["spot_miss"]
     if any(misses) and forgetting != "spot":
         raise ConfigError(
@@ -1009,14 +1009,26 @@ def simulated_learning_time(process: Process) -> LearningTime:
     """The learning time of the simulated process: the first step at which the database knows
     every object's zone, H read off the zones' weight levels (:mod:`.known_at_once`; local or
     global). With the position error by the time since the start (``Process.by_time``), its
-    shares are averaged over the run until the mean learning time: a fixed point, from the
-    settled shares, of two more evaluations (docs/model.md, section 11)."""
+    shares are averaged over the run until the mean learning time: the fixed point, iterated
+    from the settled shares (docs/model.md, section 11)."""
     if process.by_time is None:
         return _learning_time(process)
     learned = _learning_time(process.over(math.inf))
-    for _ in range(2):
-        learned = _learning_time(process.over(learned.mean_s))
-    return learned
+    for _ in range(_FIXED_POINT_EVALUATIONS):
+        before = learned.mean_s
+        learned = _learning_time(process.over(before))
+        if abs(learned.mean_s - before) <= _FIXED_POINT_TOLERANCE * learned.mean_s:
+            return learned
+    raise SwarmmapError(
+        "the simulated variant: the learning time with event.position_error_by_time did not"
+        f" settle in {_FIXED_POINT_EVALUATIONS} evaluations"
+    )
+
+
+_FIXED_POINT_EVALUATIONS = 30
+_FIXED_POINT_TOLERANCE = 1e-4
+"""E[T] with the position error by time: iterated until an evaluation moves it by less than
+this, relative (the map is monotone in E[T] for a schedule that rises or falls)."""
 
 
 def _learning_time(pr: Process) -> LearningTime:

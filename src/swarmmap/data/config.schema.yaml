@@ -295,7 +295,8 @@ properties:
         default: true
         description: >
           With event.exploration walk: a robot's start zone is a visit like an entry. Over an
-          object the robot sees it in the first step with event.see_given_crossing, and
+          object the robot sees it in the first step with an entry's chance
+          (event.see_given_crossing, or P_s * A / (event.crossings_per_step * S_zone)), and
           records it in the right zone (its odometry starts exact), as a sensor robot placed in
           an occupied zone passes over its patch before it leaves (the sensor counts that visit
           in P(see | crossing)). false: a robot's first chance to see comes with its first
@@ -330,15 +331,16 @@ properties:
         type: ["object", "null"]
         default: null
         additionalProperties: false
-        required: [edges_s]
         properties:
           edges_s:
             type: array
+            minItems: 1
             items: {type: number, minimum: 0}
             default: [0]
             description: The bins' starts [s], 0 first, then increasing; the last bin is open.
           wrong_zone:
             type: array
+            minItems: 1
             items: {type: number, minimum: 0, maximum: 1}
             default: [0]
             description: >
@@ -346,6 +348,7 @@ properties:
               every bin alike).
           spot_miss:
             type: array
+            minItems: 1
             items: {type: number, minimum: 0, maximum: 1}
             default: [0]
             description: >
@@ -360,8 +363,9 @@ properties:
           bin its step's middle falls in. A sensor robot's odometry starts exact and drifts, so
           both grow over a run's first minutes; the calibration measures them per bin
           (beyond.calibration.position_error_by_time). null, the default: the constant
-          shares. Same refusals as event.wrong_zone and event.spot_miss
-          (docs/hierarchy.md, "The position error grows").
+          shares, which must be 0 when the schedule is set. Same refusals as
+          event.wrong_zone and event.spot_miss (docs/hierarchy.md, "The position error
+          grows").
   sensor:
     type: object
     additionalProperties: false

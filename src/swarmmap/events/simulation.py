@@ -49,7 +49,7 @@ from swarmmap.run.trace import DatabaseTrace, Outcome
 from swarmmap.world.draws import NEVER, Geometric, Uniform, inverse_rate
 from swarmmap.world.environment import Objects
 from swarmmap.world.memory import STALE, ArrayMemory, PerfectMemory
-from swarmmap.world.position_error import EDGES_S, Tally, check_schedule, share_at
+from swarmmap.world.position_error import EDGES_S, Tally, check_alone, share_at
 
 __all__ = [
     "CROSSING",
@@ -126,7 +126,7 @@ class Simulation:
         self.wrong_zone = float(opts["wrong_zone"])
         self.spot_miss = float(opts["spot_miss"])
         # ... or both by the time since the start (world.position_error), and their counts
-        self._by_time = check_schedule(opts["position_error_by_time"])
+        self._by_time = check_alone(opts)
         self.position_error = Tally(EDGES_S if self._by_time is None else self._by_time["edges_s"])
         self.start_visit = walk and bool(opts["start_visit"])
         self.local = scenario.comm == "local"
@@ -650,6 +650,12 @@ class Simulation:
             # every robot's start is one instant, the step's first jamming window
             self._scratch[kernels.S_PINNED, r] = 0
             self.sight(r, z, 1)
+        elif self.spot:  # an unseen visit, counted and drawn as cross() does (nothing known yet)
+            self.spot_miss_counts[1] += 1
+            miss = self._share("spot_miss", 1)
+            forgets = bool(miss) and self._u_sense() < miss
+            self.position_error.add("spot_miss", self._mid_s(1), forgets, 1)
+            self.spot_miss_counts[0] += forgets
 
     def _on_spot_plain(self, ev: Timer) -> None:
         r, z = ev.payload

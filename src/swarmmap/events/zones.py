@@ -29,7 +29,7 @@ from swarmmap.config import validate
 from swarmmap.errors import ConfigError
 from swarmmap.run.scenario import Scenario
 from swarmmap.world.geometry import ZoneGrid
-from swarmmap.world.position_error import check_schedule
+from swarmmap.world.position_error import check_alone
 
 __all__ = ["ZoneRates", "check_exploration", "event_options", "zone_rates"]
 
@@ -131,7 +131,7 @@ def check_exploration(scenario: Scenario) -> None:
             " event.plain (its own scheduled crossings)",
         )
     explicit = bool(opts["plain"]) or walk
-    schedule = check_schedule(opts["position_error_by_time"])
+    schedule = check_alone(opts)
     for key, allowed in (("wrong_zone", True), ("spot_miss", opts["forgetting"] == "spot")):
         values = [float(opts[key])]
         name = f"event.{key}"

@@ -67,6 +67,8 @@ from typing import Any
 
 import numpy as np
 
+from swarmmap.errors import SwarmmapError
+
 __all__ = [
     "BOOTSTRAP_RESAMPLES",
     "BOOTSTRAP_SEED",
@@ -423,7 +425,8 @@ def pooled_position_error(
     (:mod:`swarmmap.world.position_error`) of ``runs`` (those with
     ``extra.position_error_by_time``), pooled by summing counts and exposures per bin; None
     without such a run. Per effect and bin: the share (None where the runs had no exposure),
-    its Clopper-Pearson interval, the count and the exposure; ``schedule``, the event
+    its interval (Clopper-Pearson for the wrong-zone share, exact Poisson over the exposure for
+    the spot misses, a rate), the count and the exposure; ``schedule``, the event
     backend's ``event.position_error_by_time``: each bin's share, a bin without exposure
     taking the one before it (0 before the first measured), ``spot_miss`` capped at 1 (a rate
     per visit, as ``spot_miss``)."""
@@ -433,7 +436,11 @@ def pooled_position_error(
         return None
     edges = rows[0]["edges_s"]
     if any(row["edges_s"] != edges for row in rows):
-        raise ValueError("runs with different position-error bins cannot be pooled")
+        other = next(row["edges_s"] for row in rows if row["edges_s"] != edges)
+        raise SwarmmapError(
+            "extra.position_error_by_time.edges_s: runs with different bins cannot be pooled"
+            f" ({edges} and {other})"
+        )
     from scipy import stats
 
     out: dict[str, Any] = {"edges_s": list(edges)}
@@ -456,13 +463,16 @@ def pooled_position_error(
                 carried.append(last)
                 continue
             share = float(c / e)
-            n = max(round(c), round(e))
-            ci = stats.binomtest(min(round(c), n), n).proportion_ci(
-                confidence_level=confidence, method="exact"
-            )
+            if effect == "wrong_zone":  # a share of the sightings
+                ci = stats.binomtest(round(c), max(round(c), round(e))).proportion_ci(
+                    confidence_level=confidence, method="exact"
+                )
+                lo, hi = float(ci.low), float(ci.high)
+            else:  # a rate per unseen visit (one visit may trigger more than once)
+                lo, hi = (float(x / e) for x in poisson_ci(float(c), confidence))
             value.append(share)
-            low.append(float(ci.low))
-            high.append(float(ci.high))
+            low.append(lo)
+            high.append(hi)
             last = min(1.0, share)
             carried.append(last)
         out[effect] = {

@@ -13,13 +13,23 @@ event backend draws each effect with its bin's share (``event.position_error_by_
 from __future__ import annotations
 
 import bisect
+import math
 from collections.abc import Mapping, Sequence
 from itertools import pairwise
 from typing import Any
 
 from swarmmap.errors import ConfigError
 
-__all__ = ["EDGES_S", "EFFECTS", "Tally", "bin_of", "check_schedule", "mean_share", "share_at"]
+__all__ = [
+    "EDGES_S",
+    "EFFECTS",
+    "Tally",
+    "bin_of",
+    "check_alone",
+    "check_schedule",
+    "mean_share",
+    "share_at",
+]
 
 EDGES_S: tuple[float, ...] = (0.0, 10.0, 20.0, 40.0, 80.0, 160.0, 320.0)
 """The bins' starts [s]: doubling from 10 s, so that a learning run of 10-30 s (the square
@@ -70,26 +80,50 @@ def check_schedule(schedule: Mapping[str, Any] | None) -> dict[str, list[float]]
     """
     if schedule is None:
         return None
-    edges = [float(e) for e in schedule["edges_s"]]
-    if not edges or edges[0] != 0.0 or any(b <= a for a, b in pairwise(edges)):
+    given = list(schedule.get("edges_s", [0.0]))
+    edges = [float(e) for e in given]
+    if (
+        not edges
+        or edges[0] != 0.0
+        or not all(math.isfinite(e) for e in edges)
+        or any(b <= a for a, b in pairwise(edges))
+    ):
         raise ConfigError(
             "event.position_error_by_time.edges_s",
-            edges,
-            "the bins' starts in seconds: 0 first, then increasing",
+            given,
+            "the bins' starts in seconds: 0 first, then increasing, finite",
         )
     out = {"edges_s": edges}
     for key in EFFECTS:
-        shares = [float(v) for v in schedule.get(key) or [0.0]]
+        raw = schedule.get(key)
+        shares = [0.0] if raw is None else [float(v) for v in raw]
         if len(shares) == 1:  # one share: every bin alike
             shares *= len(edges)
         if len(shares) != len(edges) or not all(0.0 <= v <= 1.0 for v in shares):
             raise ConfigError(
                 f"event.position_error_by_time.{key}",
-                shares,
-                f"{len(edges)} shares in [0, 1], one per bin of edges_s",
+                raw,
+                f"one share, or {len(edges)} (one per bin of edges_s), each in [0, 1]",
             )
         out[key] = shares
     return out
+
+
+def check_alone(options: Mapping[str, Any]) -> dict[str, list[float]] | None:
+    """``event.position_error_by_time`` checked (:func:`check_schedule`), refused beside a
+    non-zero ``event.wrong_zone`` or ``event.spot_miss``: the schedule gives both effects."""
+    schedule = check_schedule(options.get("position_error_by_time"))
+    if schedule is not None:
+        for key in EFFECTS:
+            value = float(options.get(key) or 0.0)
+            if value:
+                raise ConfigError(
+                    f"event.{key}",
+                    value,
+                    "0 with event.position_error_by_time set (the schedule gives both"
+                    " effects; event.position_error_by_time=null for the constant shares)",
+                )
+    return schedule
 
 
 def mean_share(schedule: Mapping[str, Any], name: str, until_s: float) -> float:

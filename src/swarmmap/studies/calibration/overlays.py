@@ -306,7 +306,9 @@ def _walk_overlay(
         if miss and spot:  # a rate: at most once a visit
             shares["spot_miss"] = min(1.0, miss["value"])
         if by_time and config["beyond"]["calibration"]["position_error_by_time"]:
-            schedule = by_time["schedule"]
+            schedule = by_time["schedule"]  # in place of the constant shares
+            shares.pop("wrong_zone", None)
+            shares.pop("spot_miss", None)
             shares["position_error_by_time"] = {
                 "edges_s": list(schedule["edges_s"]),
                 "wrong_zone": list(schedule.get("wrong_zone") or [0.0] * len(schedule["edges_s"])),
