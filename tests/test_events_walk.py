@@ -95,13 +95,15 @@ def test_sightings_come_from_the_moves():
 def test_a_robots_start_zone_is_a_visit(start_visit):
     """event.start_visit: with see_given_crossing 1 and no move in the first step, every robot
     placed in an occupied zone has sighted its object after step 1, recorded in that zone at
-    w = 99 (as a sensor robot placed there passes over its patch before it leaves); counted as
-    an entry of an occupied zone. Without it no robot has seen anything yet."""
+    w = 99 (as a sensor robot placed there passes over its patch before it leaves; its
+    odometry starts exact, so wrong_zone 1 does not move it); counted as an entry of an
+    occupied zone. Without it no robot has seen anything yet."""
     over = (
         "event.exploration=walk",
         "event.crossings_per_step=0.000001",
         "model.p_s_scale=0.000001",  # a crossing's P_s A / (c S_zone) <= 1 (unused: see_given)
         "event.see_given_crossing=1",
+        "event.wrong_zone=1",  # every later sighting in a wrong zone, not the start's
         f"event.start_visit={str(start_visit).lower()}",
     )
     placed = 0
@@ -151,6 +153,34 @@ def test_the_robots_that_see_at_their_start_jam_each_other():
         assert (sim._scratch[kernels.S_PINNED] == -1).all()
     assert seen[1] > 0
     assert seen[2] > 0
+
+
+def test_the_start_window_is_pinned_under_local_communication_too():
+    """Local communication, every robot within range (P_c = 1), no meeting: a robot that does
+    not see at its start hears a start sighting only when it is the only one (the two
+    sighters broadcast in one window), and the sighters never hear each other."""
+    over = (
+        "event.exploration=walk",
+        "event.crossings_per_step=0.000001",
+        "model.p_s_scale=0.000001",
+        "event.see_given_crossing=1",
+        "event.jamming_window_s=0.01",
+        "model.rates.p_c=1",
+        "model.rates.p_r=0.000000001",
+        "model.rates.p_db=0.000000001",
+    )
+    cases = set()
+    for seed in range(60):
+        sim = simulation(overrides=over, comm="local", arena="square", n=3, seed=seed)
+        start = list(sim.walk.zone)
+        sim.start()
+        sim.env.run(until=1.99)
+        sighters = [r for r, z in enumerate(start) if sim.obj_at[z] >= 0]
+        cases.add(min(len(sighters), 2))
+        for r in range(3):
+            told = int((sim.workers[r].w > 0).sum()) - (r in sighters)
+            assert told == (1 if len(sighters) == 1 and r not in sighters else 0), (seed, r)
+    assert cases == {0, 1, 2}
 
 
 def test_a_walk_run_is_reproducible():
