@@ -202,14 +202,12 @@ def test_the_exploration_walk_closes_most_of_the_square_arenas_gap(square):
     assert walk.mean() - sensor.mean() < 0.5 * (independent.mean() - sensor.mean())
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="at these seeds the walk (with the measured position error) is 25 % (2.3 combined "
-    "SE) slower than the sensor robot in whole steps; -1 % at docs/hierarchy.md's 32 runs",
-)
 def test_event_agrees_with_the_sensor_in_the_square_arena(square):
     """One robot, calibrated on one robot, on one clock: the sensor's learning times counted
-    in whole steps, as the event backend counts its own (the agreement stage's rule)."""
+    in whole steps, as the event backend counts its own (the agreement stage's rule). With
+    the start (the sensor's first-cycle sightings heard, the walk's start visit) and the
+    position error by time, +17 % (1.4 combined SE) at these seeds; without them it was
+    +25 % (2.3 combined SE), and this test an expected failure."""
     sensor, _, _, walk = square
     step = scenario_for(RunSpec("sensor", "global", "square", 1), load_config()).primitives.step_s
     assert _agree(walk, np.array([whole_steps(t, step) for t in sensor]))
