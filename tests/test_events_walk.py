@@ -91,6 +91,15 @@ def test_sightings_come_from_the_moves():
     assert stats.binomtest(int(seen), int(entries), see).pvalue > 1e-3
 
 
+STILL = (
+    "event.exploration=walk",
+    "event.crossings_per_step=0.000001",  # no move in the first steps
+    "model.p_s_scale=0.000001",  # a crossing's P_s A / (c S_zone) <= 1 (unused: see_given)
+    "event.see_given_crossing=1",
+)
+"""Walking robots that stay in their start zone and see every object they visit."""
+
+
 @pytest.mark.parametrize("start_visit", [True, False])
 def test_a_robots_start_zone_is_a_visit(start_visit):
     """event.start_visit: with see_given_crossing 1 and no move in the first step, every robot
@@ -99,10 +108,7 @@ def test_a_robots_start_zone_is_a_visit(start_visit):
     odometry starts exact, so wrong_zone 1 does not move it); counted as an entry of an
     occupied zone. Without it no robot has seen anything yet."""
     over = (
-        "event.exploration=walk",
-        "event.crossings_per_step=0.000001",
-        "model.p_s_scale=0.000001",  # a crossing's P_s A / (c S_zone) <= 1 (unused: see_given)
-        "event.see_given_crossing=1",
+        *STILL,
         "event.wrong_zone=1",  # every later sighting in a wrong zone, not the start's
         f"event.start_visit={str(start_visit).lower()}",
     )
@@ -132,10 +138,7 @@ def test_the_robots_that_see_at_their_start_jam_each_other():
     window, so that the database hears a start sighting only when it is the only one (as
     the sensor robots' first control cycle), and later windows are drawn again."""
     over = (
-        "event.exploration=walk",
-        "event.crossings_per_step=0.000001",
-        "model.p_s_scale=0.000001",
-        "event.see_given_crossing=1",
+        *STILL,
         "event.jamming_window_s=0.01",
         "event.global_forgetting=none",
     )
@@ -160,10 +163,7 @@ def test_the_start_window_is_pinned_under_local_communication_too():
     not see at its start hears a start sighting only when it is the only one (the two
     sighters broadcast in one window), and the sighters never hear each other."""
     over = (
-        "event.exploration=walk",
-        "event.crossings_per_step=0.000001",
-        "model.p_s_scale=0.000001",
-        "event.see_given_crossing=1",
+        *STILL,
         "event.jamming_window_s=0.01",
         "model.rates.p_c=1",
         "model.rates.p_r=0.000000001",
