@@ -37,7 +37,7 @@ figures:
   fig4:
     small_robots: [1, 2, 3, 4, 5, 6, 8, 10]
     big_robots: [1, 2, 4, 5, 6, 8, 10, 11, 15]
-    runs: 20                  # the paper: 10; a mean of 5 learning times has an SE near 25 %,
+    runs: 40                  # the paper: 10; a mean of 5 learning times has an SE near 25 %,
                               # more than the model hierarchy's goal of 10 % (docs/hierarchy.md)
     duration_s: null          # until learned, so that no mean is censored (the paper: 1000 s)
   fig5:
