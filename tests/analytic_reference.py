@@ -232,16 +232,22 @@ def first_sighting_steps(
     see: np.ndarray,
     rng: np.random.Generator,
     start: np.ndarray | None = None,
+    start_see: np.ndarray | None = None,
 ) -> np.ndarray:
     """The step (1-based: time (t - 1, t] is step t) of a robot's first sighting of a zone on
     a continuous clock: the first entry drawn from ``first`` (alpha, T), then revisits from
     ``revisit`` until an entry sees the object with probability ``see`` (an array: its shape is
     the draws'). ``start`` (the draws' shape): the chance that the robot starts in the zone,
-    its start then a visit at time 0 (seen in step 1) in place of the first entry."""
+    its start then a visit at time 0 (seen in step 1, with ``start_see``, default ``see``) in
+    place of the first entry."""
     clock = phase_type_draws(*first, see.shape, rng)
+    first_see = see
     if start is not None:
-        clock[rng.random(see.shape) < start] = 0.0
-    seen = rng.random(see.shape) < see
+        at_start = rng.random(see.shape) < start
+        clock[at_start] = 0.0
+        if start_see is not None:
+            first_see = np.where(at_start, start_see, see)
+    seen = rng.random(see.shape) < first_see
     while not seen.all():
         miss = ~seen
         clock[miss] += phase_type_draws(*revisit, int(miss.sum()), rng)

@@ -75,15 +75,24 @@ def test_the_hazard_settles_at_its_chains_slowest_rate(law, cross, see):
 
 
 @pytest.mark.parametrize(
-    ("cross", "see", "start"),
-    [(0.05, 0.5, 0.0), (0.17, 0.9, 0.0), (0.17, 0.9, 0.0625), (0.05, 0.5, 0.3)],
+    ("cross", "see", "start", "start_see"),
+    [
+        (0.05, 0.5, 0.0, 0.5),
+        (0.17, 0.9, 0.0, 0.9),
+        (0.17, 0.9, 0.0625, 0.9),
+        (0.05, 0.5, 0.3, 0.5),
+        (0.05, 0.4, 0.3, 0.9),  # the start's sighting in the right zone, the entries' not all
+    ],
 )
-def test_the_hazard_gives_the_first_sightings_law(cross, see, start):
+def test_the_hazard_gives_the_first_sightings_law(cross, see, start, start_see):
     """S(t) = prod (1 - h) against 40 000 draws of the first sighting's step, each drawn
     jump by jump on its continuous clock (tests/analytic_reference.py), the robot starting in
-    the zone with ``start`` (its start a visit, event.start_visit): within the DKW band at
-    level 1e-3 at every step; and step 1's hazard holds the start's sightings."""
-    h = first_sighting_hazard(LAW, np.array([cross]), np.array([see]), np.array([start]))[:, 0]
+    the zone with ``start`` (its start a visit, event.start_visit, seeing with ``start_see``):
+    within the DKW band at level 1e-3 at every step; and step 1's hazard holds the start's
+    sightings."""
+    h = first_sighting_hazard(
+        LAW, np.array([cross]), np.array([see]), np.array([start]), np.array([start_see])
+    )[:, 0]
     n = 40_000
     steps = first_sighting_steps(
         phases(LAW.first_entry / cross, LAW.first_entry_cv),
@@ -91,8 +100,9 @@ def test_the_hazard_gives_the_first_sightings_law(cross, see, start):
         np.full(n, see),
         np.random.default_rng(3),
         np.full(n, start),
+        np.full(n, start_see),
     )
-    assert h[0] >= start * see
+    assert h[0] >= start * start_see
     horizon = int(np.quantile(steps, 0.999))
     hz = np.concatenate([h, np.full(max(0, horizon - len(h)), h[-1])])[:horizon]
     model = np.cumprod(1.0 - hz)
@@ -196,3 +206,22 @@ def test_the_learning_time_with_a_sweep_matches_its_process(n_robots, bound):
     plain = sim.simulated_learning_time(_process("local", "small", n_robots, 4, [])[0]).mean_steps
     assert model < plain  # the sweep is faster than independent crossings
     assert abs(model / steps.mean() - 1.0) < bound, (model, steps.mean())
+
+
+def test_the_kinds_part_zones_by_their_start_share():
+    """Ring weights that give every zone one crossing rate (a ring's weight its number of
+    zones), under the walk: the occupied zones' (s, f, cross) are all alike, and the kinds
+    part them by their area share, a robot's chance to start in them, which the first
+    sighting's hazard reads."""
+    ar = arena_from_config("small", load_config())
+    ring, _ = ar.zones.ring_index()
+    usable = np.asarray(ar.zones.usable)
+    weights = np.bincount(ring).tolist()
+    flat = [f"event.ring_weights={{small: {weights}}}", "event.see_given_crossing=0.5"]
+    proc, _ = _process("local", "small", 2, 4, [*SWEEP, *flat])
+    s, f = proc.occupied_rates()
+    assert np.unique(np.stack([s, f, proc.cross]), axis=1).shape[1] == 1
+    shares = np.unique(np.asarray(ar.zones.areas_m2)[usable])
+    kinds, counts = proc.zone_kinds()
+    assert kinds.shape[1] == len(shares) > 1
+    assert counts.sum() == usable.sum()
