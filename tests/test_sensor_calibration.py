@@ -312,10 +312,13 @@ def big(tmp_path_factory):
 def test_the_big_arenas_position_error_is_measured_and_fed(big):
     """The cause, asserted: the sensor robots' odometry records a share of their sightings in a
     wrong zone and forgets occupied zones at unseen visits (Clopper-Pearson lower bounds above
-    3 %), and the calibration gives both to the event backend's walk."""
+    3 %), and the calibration gives both to the event backend's walk, by the time since the
+    start (its schedule in place of the two shares; docs/hierarchy.md)."""
+    schedule = big["overlay"]["position_error_by_time"]
     for name, key in (("sighting_wrong_zone", "wrong_zone"), ("spot_miss", "spot_miss")):
         assert big["primitives"][name]["ci_low"] > 0.03, name
-        assert big["overlay"][key] == pytest.approx(big["primitives"][name]["value"])
+        assert big["overlay"][key] == 0.0
+        assert max(schedule[key]) > 0.03, key
 
 
 def test_the_position_error_closes_the_big_arenas_gap(big):
