@@ -25,10 +25,11 @@ def test_a_time_falls_in_the_last_bin_that_has_begun():
     tally = Tally()
     tally.add("wrong_zone", 12.0, 1, 1)
     tally.add("wrong_zone", 15.0, 0, 1)
-    out = tally.as_extra()
+    out = tally.as_extra(spot=True)
     assert out["edges_s"] == list(EDGES_S)
     assert out["wrong_zone"][1] == [1.0, 2.0]
     assert sum(c[1] for c in out["spot_miss"]) == 0.0
+    assert "spot_miss" not in tally.as_extra(spot=False)
 
 
 def test_the_schedule_is_checked_and_one_share_fills_every_bin():

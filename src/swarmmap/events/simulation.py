@@ -467,29 +467,23 @@ class Simulation:
                     self._sight_estimated(r, z, step)
                 else:
                     self._forget_plain(r, z, step)
-            elif occupied and not self.ideal:  # the estimate over the spot, the robot not
-                self.spot_miss_counts[1] += 1
-                miss = self._share("spot_miss", step)
-                forgets = bool(miss) and self._u_sense() < miss
-                self.position_error.add("spot_miss", self._mid_s(step), forgets, 1)
-                if forgets:
-                    self.spot_miss_counts[0] += 1
-                    self._forget_plain(r, z, step)
+            elif occupied and not self.ideal and self._spot_miss(step):
+                self._forget_plain(r, z, step)  # the estimate over the spot, the robot not
         elif occupied and not self.ideal and self._u_sense() < self._see[z]:
             self._sight_estimated(r, z, step)
         elif not (occupied and self.ideal):
             self._forget_plain(r, z, step)
         self.see_counts[0] += self.n_sighting - seen
 
-    def _position_error_extra(self) -> dict | None:
-        """``extra.position_error_by_time`` as the sensor backend reports it (every crossing
-        scheduled; spot misses with spot forgetting), or None."""
-        if not self.explicit or self.ideal:
-            return None
-        out = self.position_error.as_extra()
-        if not self.spot:
-            del out["spot_miss"]
-        return out
+    def _spot_miss(self, step: int) -> bool:
+        """An unseen visit of an occupied zone in ``step`` (spot forgetting): counted, and
+        whether it forgets the zone, drawn with ``event.spot_miss`` or its bin's share."""
+        self.spot_miss_counts[1] += 1
+        miss = self._share("spot_miss", step)
+        forgets = bool(miss) and self._u_sense() < miss
+        self.position_error.add("spot_miss", self._mid_s(step), forgets, 1)
+        self.spot_miss_counts[0] += forgets
+        return forgets
 
     def _mid_s(self, step: int) -> float:
         """The middle of ``step`` [s], the time its position error is drawn at."""
@@ -651,11 +645,7 @@ class Simulation:
             self._scratch[kernels.S_PINNED, r] = 0
             self.sight(r, z, 1)
         elif self.spot:  # an unseen visit, counted and drawn as cross() does (nothing known yet)
-            self.spot_miss_counts[1] += 1
-            miss = self._share("spot_miss", 1)
-            forgets = bool(miss) and self._u_sense() < miss
-            self.position_error.add("spot_miss", self._mid_s(1), forgets, 1)
-            self.spot_miss_counts[0] += forgets
+            self._spot_miss(1)
 
     def _on_spot_plain(self, ev: Timer) -> None:
         r, z = ev.payload
@@ -865,7 +855,9 @@ class Simulation:
             "spot_miss_counts": self.spot_miss_counts
             if self.explicit and self.spot and not self.ideal
             else None,
-            "position_error_by_time": self._position_error_extra(),
+            "position_error_by_time": self.position_error.as_extra(self.spot)
+            if self.explicit and not self.ideal
+            else None,
             "crossing_rate_per_ring": [
                 c / (robot_steps * m) if robot_steps else 0.0
                 for c, m in zip(per_ring, zones_per_ring, strict=True)

@@ -47,7 +47,7 @@ from numpy.typing import NDArray
 
 from swarmmap.sensor import kernel
 from swarmmap.world.geometry import Arena
-from swarmmap.world.position_error import EDGES_S, Tally
+from swarmmap.world.position_error import EDGES_S, Tally, bin_of
 from swarmmap.world.sweep import sweep_counts
 
 __all__ = ["PositionErrorBins", "measurements", "zone_rings"]
@@ -74,7 +74,6 @@ class PositionErrorBins:
         self.spot = spot
         self.tally = Tally()
         self._bin = 0
-        self._next_s = EDGES_S[1] if len(EDGES_S) > 1 else math.inf
         self._last = np.zeros(5)
 
     def _flush(self, stats: NDArray[np.float64], occupied_exits: int) -> None:
@@ -95,17 +94,13 @@ class PositionErrorBins:
         self._last = now
 
     def tick(self, t_s: float, stats: NDArray[np.float64], occupied_exits: int) -> None:
-        while t_s >= self._next_s - 1e-9:
+        while self._bin < bin_of(t_s + 1e-9):
             self._flush(stats, occupied_exits)
             self._bin += 1
-            self._next_s = EDGES_S[self._bin + 1] if self._bin + 1 < len(EDGES_S) else math.inf
 
     def as_extra(self, stats: NDArray[np.float64], occupied_exits: int) -> dict[str, Any]:
         self._flush(stats, occupied_exits)
-        out = self.tally.as_extra()
-        if not self.spot:
-            del out["spot_miss"]
-        return out
+        return self.tally.as_extra(self.spot)
 
 
 def _rate(count: float, exposure: float) -> float | None:

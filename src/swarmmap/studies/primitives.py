@@ -68,6 +68,7 @@ from typing import Any
 import numpy as np
 
 from swarmmap.errors import SwarmmapError
+from swarmmap.world.position_error import EFFECTS
 
 __all__ = [
     "BOOTSTRAP_RESAMPLES",
@@ -445,7 +446,7 @@ def pooled_position_error(
 
     out: dict[str, Any] = {"edges_s": list(edges)}
     schedule: dict[str, Any] = {"edges_s": list(edges)}
-    for effect in ("wrong_zone", "spot_miss"):
+    for effect in EFFECTS:
         cells = [row[effect] for row in rows if effect in row]
         if not cells:
             continue

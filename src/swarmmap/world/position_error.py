@@ -55,11 +55,12 @@ class Tally:
         cell[0] += count
         cell[1] += exposure
 
-    def as_extra(self) -> dict[str, Any]:
-        """``extra.position_error_by_time``: the bins' starts and each effect's pairs."""
+    def as_extra(self, spot: bool) -> dict[str, Any]:
+        """``extra.position_error_by_time``: the bins' starts and each effect's pairs (the
+        spot misses only with ``spot`` forgetting)."""
         return {
             "edges_s": list(self.edges),
-            **{k: [list(c) for c in v] for k, v in self.counts.items()},
+            **{k: [list(c) for c in v] for k, v in self.counts.items() if spot or k != "spot_miss"},
         }
 
 

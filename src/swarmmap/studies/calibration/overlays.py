@@ -297,27 +297,18 @@ def _walk_overlay(
         shares = {"walk_back": back["value"], "walk_follow": follow["value"]}
     else:  # section 2.3's rule: always a least crossed neighbour, the schema's default
         shares = {"walk_back": None, "walk_follow": 1.0}
-    if config["beyond"]["calibration"]["position_error"]:
+    cal, spot = config["beyond"]["calibration"], config["event"]["forgetting"] == "spot"
+    if cal["position_error"] and by_time and cal["position_error_by_time"]:
+        shares["position_error_by_time"] = {  # in place of the constant shares
+            k: list(v) for k, v in by_time["schedule"].items() if spot or k != "spot_miss"
+        }
+    elif cal["position_error"]:
         wrong = prims.get("sighting_wrong_zone")
         if wrong:
             shares["wrong_zone"] = wrong["value"]
         miss = prims.get("spot_miss")
-        spot = config["event"]["forgetting"] == "spot"
         if miss and spot:  # a rate: at most once a visit
             shares["spot_miss"] = min(1.0, miss["value"])
-        if by_time and config["beyond"]["calibration"]["position_error_by_time"]:
-            schedule = by_time["schedule"]  # in place of the constant shares
-            shares.pop("wrong_zone", None)
-            shares.pop("spot_miss", None)
-            shares["position_error_by_time"] = {
-                "edges_s": list(schedule["edges_s"]),
-                "wrong_zone": list(schedule.get("wrong_zone") or [0.0] * len(schedule["edges_s"])),
-                **(
-                    {"spot_miss": list(schedule["spot_miss"])}
-                    if spot and "spot_miss" in schedule
-                    else {}
-                ),
-            }
     return {"exploration": "walk", "see_given_crossing": see["value"], **shares}
 
 
